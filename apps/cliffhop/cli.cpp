@@ -1,0 +1,57 @@
+#include "cli.hpp"
+
+#include <algorithm>
+#include <iostream>
+
+#include "cliffhop/planner/scenario_io.hpp"
+
+namespace cliffhop::app {
+
+void addCommonOptions(CLI::App& sub, CommonOptions& opts, bool with_scenario) {
+  if (with_scenario) {
+    sub.add_option("--scenario", opts.scenario_file,
+                   "scenario file (YAML) naming any parameters to change from the defaults; "
+                   "see `cliffhop params --yaml` for every key with its unit");
+  }
+  sub.add_flag("--json", opts.json, "print one JSON object on stdout instead of a table");
+}
+
+planner::Scenario resolveScenario(const CommonOptions& opts) {
+  if (opts.scenario_file.empty()) return planner::defaultScenario();
+  return planner::loadScenario(opts.scenario_file);
+}
+
+void Table::print(std::ostream& out, std::size_t max_last) const {
+  std::vector<std::size_t> width(header_.size(), 0);
+  auto measure = [&](const std::vector<std::string>& row) {
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      width[c] = std::max(width[c], row[c].size());
+    }
+  };
+  measure(header_);
+  for (const auto& r : rows_) measure(r);
+  if (max_last > 0 && !width.empty()) width.back() = std::min(width.back(), max_last);
+  auto emit = [&](const std::vector<std::string>& row) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) {
+      std::string cell = row[c];
+      const bool last = c + 1 == width.size();
+      if (last && max_last > 0 && cell.size() > max_last)
+        cell = cell.substr(0, max_last - 3) + "...";
+      if (!last) cell.resize(std::max(cell.size(), width[c]), ' ');
+      line += cell;
+      if (!last) line += "  ";
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+  };
+  emit(header_);
+  std::vector<std::string> rule;
+  for (std::size_t w : width) rule.emplace_back(w, '-');
+  emit(rule);
+  for (const auto& r : rows_) emit(r);
+}
+
+void printJson(const nlohmann::ordered_json& j) { std::cout << j.dump(2) << '\n'; }
+
+}  // namespace cliffhop::app

@@ -1,0 +1,53 @@
+#pragma once
+// Shared pieces of the cliffhop subcommands: exit codes, the --scenario and --json options,
+// tables for people and JSON for scripts.
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cliffhop/planner/scenario.hpp"
+
+namespace cliffhop::app {
+
+/// Exit codes of the command (documented in docs/cli.md).
+enum ExitCode : int {
+  kExitOk = 0,          ///< done
+  kExitInternal = 1,    ///< a bug: an unexpected exception
+  kExitBadInput = 2,    ///< bad options, a bad scenario or data file
+  kExitInfeasible = 3,  ///< the request is valid but cannot be met (no route, no hop)
+};
+
+/// Options every parameterised subcommand shares.
+struct CommonOptions {
+  std::string scenario_file;  ///< --scenario, empty for the built-in default
+  bool json{false};           ///< --json: one JSON object on stdout
+};
+
+/// Add --scenario and --json to \p sub.
+void addCommonOptions(CLI::App& sub, CommonOptions& opts, bool with_scenario = true);
+
+/// The scenario named by --scenario, or the built-in default. Throws InputError.
+[[nodiscard]] planner::Scenario resolveScenario(const CommonOptions& opts);
+
+/// A table for people: left-aligned text columns, right-aligned numbers.
+class Table {
+ public:
+  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
+  void add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  /// Print with columns padded to their widest cell; \p max_last truncates the last column.
+  void print(std::ostream& out, std::size_t max_last = 0) const;
+
+ private:
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+/// Print \p j on stdout as the one JSON object of a --json run.
+void printJson(const nlohmann::ordered_json& j);
+
+}  // namespace cliffhop::app

@@ -1,0 +1,16 @@
+#pragma once
+// Registration of the subcommands. Each adds itself to the app and returns the function that
+// runs it once the command line is parsed; the function returns the exit code.
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace cliffhop::app {
+
+using Runner = std::function<int()>;
+
+/// `cliffhop params`: the resolved parameters of a run.
+Runner addParamsCommand(CLI::App& app);
+
+}  // namespace cliffhop::app

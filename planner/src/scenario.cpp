@@ -1,0 +1,37 @@
+#include "cliffhop/planner/scenario.hpp"
+
+#include "cliffhop/core/error.hpp"
+
+namespace cliffhop::planner {
+
+void Scenario::resolve() {
+  try {
+    robot.validate();
+  } catch (const InputError& e) {
+    throw e.underKey("robot");
+  }
+  try {
+    microspines.validate();
+  } catch (const InputError& e) {
+    throw e.underKey("microspines");
+  }
+  try {
+    tethers.validate();
+    (void)dynamics::resolveTetherEdges(tethers, formation.robots);
+  } catch (const InputError& e) {
+    throw e.underKey("tethers");
+  }
+  try {
+    formation.resolve(robot.diameter);
+  } catch (const InputError& e) {
+    throw e.underKey("formation");
+  }
+}
+
+Scenario defaultScenario() {
+  Scenario s;
+  s.resolve();
+  return s;
+}
+
+}  // namespace cliffhop::planner

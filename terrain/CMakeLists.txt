@@ -1,0 +1,4 @@
+# cliffhop::terrain: cliffs (Weierstrass-Mandelbrot relief in an OctoMap), grip sites rated by
+# the microspine model, collision and distance (FCL). Depends on core only.
+cliffhop_add_module(NAME terrain
+  PUBLIC_DEPS cliffhop::core)
