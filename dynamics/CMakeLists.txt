@@ -1,5 +1,6 @@
 # cliffhop::dynamics: bodies, robot and tether parameters, the inline integrator, hop models
 # and optimisers, tether statics. Depends on terrain (and core).
 cliffhop_add_module(NAME dynamics
-  SOURCES src/body.cpp src/tether_params.cpp src/formation_params.cpp
+  SOURCES src/body.cpp src/tether_params.cpp src/formation_params.cpp src/gravity.cpp
+    src/robot_model.cpp src/burn_coast.cpp
   PUBLIC_DEPS cliffhop::terrain Eigen3::Eigen)

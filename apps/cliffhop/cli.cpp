@@ -47,6 +47,7 @@ void Table::print(std::ostream& out, std::size_t max_last) const {
   };
   emit(header_);
   std::vector<std::string> rule;
+  rule.reserve(width.size());
   for (std::size_t w : width) rule.emplace_back(w, '-');
   emit(rule);
   for (const auto& r : rows_) emit(r);
