@@ -2,5 +2,7 @@
 # and optimisers, tether statics. Depends on terrain (and core).
 cliffhop_add_module(NAME dynamics
   SOURCES src/body.cpp src/tether_params.cpp src/formation_params.cpp src/gravity.cpp
-    src/robot_model.cpp src/burn_coast.cpp
-  PUBLIC_DEPS cliffhop::terrain Eigen3::Eigen)
+    src/robot_model.cpp src/burn_coast.cpp src/ipopt_solver.cpp src/hop_collocation.cpp
+    src/hop_optimizer.cpp
+  PUBLIC_DEPS cliffhop::terrain Eigen3::Eigen
+  PRIVATE_DEPS cliffhop_ext::ipopt)

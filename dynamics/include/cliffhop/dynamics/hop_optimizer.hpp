@@ -1,0 +1,33 @@
+#pragma once
+/// \file hop_optimizer.hpp
+/// Least-propellant hops by Ipopt on the collocation of hop_collocation.hpp, with the checks
+/// that make a request infeasible before any solve (a thruster that cannot lift the robot,
+/// too little propellant for even the impulsive bound, a target beyond escape).
+
+#include "cliffhop/dynamics/hop_collocation.hpp"
+#include "cliffhop/dynamics/hop_request.hpp"
+#include "cliffhop/dynamics/hop_solution.hpp"
+#include "cliffhop/dynamics/ipopt_solver.hpp"
+
+namespace cliffhop::dynamics {
+
+/// Options of the Ipopt hop optimiser.
+struct HopOptimizerOptions {
+  HopMesh mesh{};
+  IpoptSettings ipopt{};
+};
+
+/// Propellant of the ideal impulsive hop from start to target [kg]: one kick of
+/// delta-v = sqrt(2 (Phi(target) - Phi(start))) in the request's gravity (0 for a hop down).
+/// No finite-thrust hop that arrives at or past its apex uses less.
+[[nodiscard]] double impulsiveBound(const HopRequest& request);
+
+/// Checks that need no solve; an empty string when the request may be feasible, otherwise why
+/// it is not (and \p status is set to the reason's class).
+[[nodiscard]] std::string precheckHop(const HopRequest& request, HopStatus& status);
+
+/// Optimise one hop with Ipopt. Never throws for an infeasible hop: the status says so.
+[[nodiscard]] HopSolution optimizeHop(const HopRequest& request,
+                                      const HopOptimizerOptions& options = {});
+
+}  // namespace cliffhop::dynamics

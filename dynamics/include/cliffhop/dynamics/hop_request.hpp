@@ -1,0 +1,53 @@
+#pragma once
+/// \file hop_request.hpp
+/// What a hop must do: from one grip to another on the wall, with the robot it has, under the
+/// body's gravity, within the limits its spines and wheels set.
+
+#include <functional>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "cliffhop/dynamics/gravity.hpp"
+#include "cliffhop/dynamics/robot_params.hpp"
+
+namespace cliffhop::dynamics {
+
+/// Distance from a point to the terrain, for clearance along a hop arc.
+struct ClearanceQuery {
+  /// Signed distance from \p p_W to the terrain surface [m] (negative inside) and its gradient.
+  std::function<double(const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient)> distance;
+};
+
+/// The constraints a hop's ends and arc must meet.
+struct HopLimits {
+  double touchdown_speed_max{1.0};  ///< fastest arrival the spines survive [m/s]
+  /// Extra clearance of the sphere's surface from the terrain in mid-flight [m]; it tapers to
+  /// zero at both ends, where the robot touches the wall.
+  double clearance_margin{0.0};
+  /// Constrain the direction of arrival: the angle between the arrival velocity and the wall
+  /// must lie in [approach_min_deg, approach_max_deg] (spine engagement; off when empty).
+  std::optional<double> approach_min_deg{};
+  std::optional<double> approach_max_deg{};
+  double flight_time_min{0.05};   ///< shortest hop considered [s]
+  double flight_time_max{600.0};  ///< longest hop considered [s]
+};
+
+/// One hop from \ref start_W to \ref target_W (robot centres, wall frame: x along the wall,
+/// y out of it, z up). The robot is at rest at the start and must arrive at or past the apex of
+/// its arc (vertical speed <= 0), since the spines engage only under a downward drag.
+struct HopRequest {
+  Eigen::Vector3d start_W{Eigen::Vector3d::Zero()};   ///< robot centre at take-off [m]
+  Eigen::Vector3d target_W{Eigen::Vector3d::Zero()};  ///< robot centre at touchdown [m]
+  double mass{0.0};                                   ///< mass at take-off [kg]; 0 means robot.mass
+  RobotParams robot{};
+  GravityField gravity{GravityField::uniform(3.71)};
+  HopLimits limits{};
+  /// Terrain clearance; empty means a flat vertical wall, the plane y = 0.
+  std::optional<ClearanceQuery> terrain{};
+
+  /// Take-off mass [kg].
+  [[nodiscard]] double takeoffMass() const { return mass > 0.0 ? mass : robot.mass; }
+};
+
+}  // namespace cliffhop::dynamics

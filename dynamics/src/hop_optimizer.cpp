@@ -1,0 +1,94 @@
+#include "cliffhop/dynamics/hop_optimizer.hpp"
+
+#include <cmath>
+
+#include "cliffhop/core/constants.hpp"
+#include "cliffhop/core/format.hpp"
+
+namespace cliffhop::dynamics {
+
+double impulsiveBound(const HopRequest& r) {
+  const double dphi = r.gravity.potential(r.target_W) - r.gravity.potential(r.start_W);
+  if (dphi <= 0.0) return 0.0;
+  const double dv = std::sqrt(2.0 * dphi);
+  return r.takeoffMass() * (1.0 - std::exp(-dv / (r.robot.thruster.isp * kStandardGravity)));
+}
+
+std::string precheckHop(const HopRequest& r, HopStatus& status) {
+  const double m0 = r.takeoffMass();
+  const double weight = m0 * r.gravity.surfaceGravity();
+  const double twr = r.robot.thruster.thrust_max / weight;
+  status = HopStatus::kInfeasible;
+  if (!(twr > 1.0)) {
+    return "thrust-to-weight ratio " + formatNumber(twr, 4) +
+           " <= 1: " + formatNumber(r.robot.thruster.thrust_max, 4) + " N of thrust cannot lift " +
+           formatNumber(m0, 4) + " kg against " + formatNumber(r.gravity.surfaceGravity(), 4) +
+           " m/s^2";
+  }
+  const double aboard = m0 - r.robot.dryMass();
+  const double bound = impulsiveBound(r);
+  if (bound > aboard) {
+    return "needs at least " + formatNumber(bound * 1000.0, 4) +
+           " g of propellant (impulsive bound), " + formatNumber(aboard * 1000.0, 4) + " g aboard";
+  }
+  if (!r.gravity.isUniform()) {
+    // The target must be bound to the body: reaching it from rest must need less energy than
+    // escape from the start (otherwise it lies beyond escape and no hop comes back).
+    const double dphi = r.gravity.potential(r.target_W) - r.gravity.potential(r.start_W);
+    const double escape = -r.gravity.potential(r.start_W);
+    if (dphi >= escape) {
+      status = HopStatus::kEscape;
+      return "the target lies beyond escape: it needs " + formatNumber(std::sqrt(2 * dphi), 4) +
+             " m/s, escape speed is " + formatNumber(std::sqrt(2 * escape), 4) + " m/s";
+    }
+  }
+  if ((r.target_W - r.start_W).norm() < 1e-9) return "start and target coincide";
+  status = HopStatus::kOptimal;
+  return {};
+}
+
+HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
+  HopSolution sol;
+  sol.solver = "ipopt";
+  sol.impulsive_bound = impulsiveBound(request);
+  HopStatus pre = HopStatus::kOptimal;
+  if (std::string why = precheckHop(request, pre); !why.empty()) {
+    sol.status = pre;
+    sol.reason = why;
+    return sol;
+  }
+  HopCollocation nlp(request, options.mesh);
+  IpoptSettings settings = options.ipopt;
+  const NlpResult r = solveWithIpopt(nlp, settings);
+  HopSolution decoded = nlp.decode(r.x);
+  decoded.solver = sol.solver;
+  decoded.impulsive_bound = sol.impulsive_bound;
+  decoded.iterations = r.iterations;
+  decoded.solve_time_s = r.solve_time_s;
+  switch (r.status) {
+    case NlpStatus::kSolved:
+    case NlpStatus::kSolvedAcceptable:
+      decoded.status = HopStatus::kOptimal;
+      break;
+    case NlpStatus::kInfeasible:
+      decoded.status = HopStatus::kInfeasible;
+      decoded.reason = "no hop meets the limits (Ipopt: " + r.message + ")";
+      break;
+    default:
+      decoded.status = HopStatus::kNotConverged;
+      decoded.reason = "Ipopt: " + r.message;
+      break;
+  }
+  if (decoded.status == HopStatus::kOptimal && !request.gravity.isUniform()) {
+    for (const HopNode& n : decoded.nodes) {
+      const double esc = std::sqrt(-2.0 * request.gravity.potential(n.p_W));
+      if (n.v_W.norm() >= esc) {
+        decoded.status = HopStatus::kEscape;
+        decoded.reason = "the hop would exceed the local escape speed";
+      }
+    }
+  }
+  return decoded;
+}
+
+}  // namespace cliffhop::dynamics
