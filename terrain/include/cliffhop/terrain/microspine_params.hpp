@@ -2,7 +2,7 @@
 /// \file microspine_params.hpp
 /// Parameters of a robot's microspine skin (paper Sec. III-C and IV; eqs. 2–4, 8) and of the
 /// hook material that sets a spine's holding force (Hertz form of eq. 3, see
-/// docs/physics.md).
+/// docs/microspines.md).
 
 #include <span>
 
