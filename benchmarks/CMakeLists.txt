@@ -10,3 +10,6 @@ function(cliffhop_add_benchmark)
 endfunction()
 
 cliffhop_add_benchmark(NAME bench_scenario SOURCES bench_scenario.cpp LIBS cliffhop::planner)
+cliffhop_add_benchmark(NAME bench_montecarlo SOURCES bench_montecarlo.cpp LIBS cliffhop::planner)
+cliffhop_add_benchmark(NAME bench_integrator SOURCES bench_integrator.cpp LIBS cliffhop::dynamics)
+cliffhop_add_benchmark(NAME bench_terrain_physics SOURCES bench_terrain_physics.cpp LIBS cliffhop::terrain)

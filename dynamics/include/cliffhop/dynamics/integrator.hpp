@@ -1,0 +1,620 @@
+#pragma once
+/// \file integrator.hpp
+/// The inline ODE integrators of cliffhop: fixed-step classic Runge–Kutta 4 (Rk4) and the
+/// adaptive Dormand–Prince 5(4) pair (Dopri5) with dense output and event location, as in
+/// Hairer, Nørsett & Wanner, "Solving Ordinary Differential Equations I" (2nd ed.), II.4–II.6
+/// and their code DOPRI5.
+///
+/// States are Eigen column vectors of doubles (see ode_state.hpp); with a fixed size
+/// `Eigen::Matrix<double, N, 1>` no step allocates. A right-hand side is any callable
+/// `void(double t, const State& x, State& dxdt)`. Times are in seconds throughout cliffhop,
+/// but nothing here depends on the unit: the tolerances are in the units of the state.
+///
+/// \code
+///   using State = Eigen::Matrix<double, 6, 1>;
+///   Dopri5<State> dopri({.rel_tol = 1e-10, .abs_tol = 1e-12});
+///   std::vector<Event<State>> events{{.g = [](double, const State& x) { return x[2]; },
+///                                     .direction = EventDirection::kFalling,
+///                                     .terminal = true, .name = "touchdown"}};
+///   auto r = dopri.integrate(rhs, 0.0, x0, 10.0, events);
+///   if (r.status == IntegrationStatus::kEvent) { /* r.t, r.x: touchdown */ }
+/// \endcode
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/dense_output.hpp"
+#include "cliffhop/dynamics/dopri5_tableau.hpp"
+#include "cliffhop/dynamics/event.hpp"
+#include "cliffhop/dynamics/ode_state.hpp"
+#include "cliffhop/dynamics/root_finding.hpp"
+
+namespace cliffhop::dynamics {
+
+/// Why an integration stopped.
+enum class IntegrationStatus {
+  kReachedEnd,         ///< reached t_end
+  kEvent,              ///< a terminal event fired (the last entry of IntegrationResult::events)
+  kStepSizeUnderflow,  ///< the step size needed fell below the resolution of t
+  kMaxSteps,           ///< DopriOptions::max_steps steps were attempted
+};
+
+/// Lower-case name of \p s ("reached_end", "event", ...), for messages and reports.
+[[nodiscard]] constexpr const char* toString(IntegrationStatus s) noexcept {
+  switch (s) {
+    case IntegrationStatus::kReachedEnd:
+      return "reached_end";
+    case IntegrationStatus::kEvent:
+      return "event";
+    case IntegrationStatus::kStepSizeUnderflow:
+      return "step_size_underflow";
+    case IntegrationStatus::kMaxSteps:
+      return "max_steps";
+  }
+  return "?";
+}
+
+/// Outcome of an integration.
+template <OdeState State>
+struct IntegrationResult {
+  IntegrationStatus status{IntegrationStatus::kReachedEnd};  ///< why it stopped
+  double t{0.0};                    ///< time reached [s]: t_end, an event time, or where it gave up
+  State x;                          ///< state at t
+  std::int64_t steps_accepted{0};   ///< accepted steps
+  std::int64_t steps_rejected{0};   ///< rejected step attempts (adaptive only)
+  std::int64_t rhs_evaluations{0};  ///< calls of the right-hand side
+  double h_next{0.0};  ///< signed step the controller proposes to continue with [s] (adaptive)
+  std::vector<EventHit<State>> events;  ///< events that fired, in time order
+};
+
+/// Options of the adaptive Dormand–Prince integrator.
+///
+/// A step is accepted when the root mean square over the components of
+/// err_i / (abs_tol + rel_tol max(|x_i|, |x_new,i|)) is at most 1, err being the difference of
+/// the 5th- and embedded 4th-order solutions (Hairer's norm). The next step size is
+/// h fac with fac = safety err^(-(0.2 - 0.75 beta)) err_prev^beta clamped to
+/// [fac_min, fac_max], err_prev being the error of the last accepted step (floored at 1e-4);
+/// a PI controller, beta = 0 giving the classic err^(-1/5) rule. After a rejection the step
+/// only shrinks, and the step following a rejection does not grow (Hairer's DOPRI5).
+struct DopriOptions {
+  double rel_tol{1e-9};   ///< relative tolerance per component [-], >= 0
+  double abs_tol{1e-12};  ///< absolute tolerance per component [units of the state], >= 0
+  double h_init{0.0};     ///< magnitude of the first step [s]; 0 chooses it (Hairer's HINIT)
+  double h_max{std::numeric_limits<double>::infinity()};  ///< largest step magnitude [s], > 0
+  int max_steps{1000000};          ///< attempted steps (accepted + rejected) before giving up, > 0
+  double safety{0.9};              ///< safety factor of the controller, in (0, 1]
+  double fac_min{0.2};             ///< smallest ratio of new to old step size, in (0, 1]
+  double fac_max{10.0};            ///< largest ratio of new to old step size, >= 1
+  double beta{0.04};               ///< PI (Lund) stabilisation exponent, in [0, 0.2]
+  double event_time_tol{1e-12};    ///< width of the final bracket of an event time [s], > 0
+  int event_max_evaluations{100};  ///< evaluations of g per located event, > 0
+  /// Event states from one Dormand–Prince step from the start of the step to the event time
+  /// (5th order, 5 more right-hand side calls per event) instead of the 4th-order dense output.
+  bool refine_event_state{true};
+};
+
+/// Throws InputError naming the first invalid field of \p o.
+inline void validate(const DopriOptions& o) {
+  const auto bad = [](const char* key, const std::string& rule, double value) {
+    throw InputError("must be " + rule + ", got " + formatNumber(value), key);
+  };
+  if (!(o.rel_tol >= 0.0) || !std::isfinite(o.rel_tol)) bad("rel_tol", ">= 0", o.rel_tol);
+  if (!(o.abs_tol >= 0.0) || !std::isfinite(o.abs_tol)) bad("abs_tol", ">= 0", o.abs_tol);
+  if (o.rel_tol == 0.0 && o.abs_tol == 0.0) bad("abs_tol", "> 0 when rel_tol is 0", o.abs_tol);
+  if (!(o.h_init >= 0.0) || !std::isfinite(o.h_init)) bad("h_init", ">= 0 s", o.h_init);
+  if (!(o.h_max > 0.0)) bad("h_max", "> 0 s", o.h_max);
+  if (o.max_steps <= 0) bad("max_steps", "> 0", o.max_steps);
+  if (!(o.safety > 0.0 && o.safety <= 1.0)) bad("safety", "in (0, 1]", o.safety);
+  if (!(o.fac_min > 0.0 && o.fac_min <= 1.0)) bad("fac_min", "in (0, 1]", o.fac_min);
+  if (!(o.fac_max >= 1.0) || !std::isfinite(o.fac_max)) bad("fac_max", ">= 1", o.fac_max);
+  if (!(o.beta >= 0.0 && o.beta <= 0.2)) bad("beta", "in [0, 0.2]", o.beta);
+  if (!(o.event_time_tol > 0.0) || !std::isfinite(o.event_time_tol)) {
+    bad("event_time_tol", "> 0 s", o.event_time_tol);
+  }
+  if (o.event_max_evaluations <= 0) bad("event_max_evaluations", "> 0", o.event_max_evaluations);
+}
+
+/// The observer to pass for none.
+struct NoObserver {};
+
+/// Called as `obs(t, x)` at the initial point, at the end of every accepted step and at the
+/// time a terminal event stopped the integration.
+template <class O, class State>
+concept PointObserver = std::invocable<O&, double, const State&>;
+
+/// Called as `obs(step)` once per accepted step with its dense output, valid over
+/// [step.tStart(), step.tEnd()] (cut at the event time when a terminal event stops it):
+/// sample the trajectory at any times from it. Adaptive integrator only.
+template <class O, class State>
+concept StepObserver = std::invocable < O&,
+        const DopriDenseOutput<State>
+& > ;
+
+/// A point observer that records every (t, x) it is given.
+template <OdeState State>
+struct TrajectoryRecorder {
+  std::vector<double> t;  ///< times [s]
+  std::vector<State> x;   ///< states at those times
+  void operator()(double time, const State& state) {
+    t.push_back(time);
+    x.push_back(state);
+  }
+};
+
+namespace detail {
+
+template <class O>
+inline constexpr bool kNoObserver = std::is_same_v<std::remove_cvref_t<O>, NoObserver>;
+
+/// Throws InputError unless t0, t_end and x0 are finite and x0 is not empty.
+template <OdeState State>
+void checkProblem(double t0, const State& x0, double t_end) {
+  if (!std::isfinite(t0)) throw InputError("must be finite, got " + formatNumber(t0), "t0");
+  if (!std::isfinite(t_end)) {
+    throw InputError("must be finite, got " + formatNumber(t_end), "t_end");
+  }
+  if (x0.size() == 0) throw InputError("must not be empty", "x0");
+  for (Eigen::Index i = 0; i < x0.size(); ++i) {
+    if (!std::isfinite(x0[i])) {
+      throw InputError(
+          "component " + std::to_string(i) + " must be finite, got " + formatNumber(x0[i]), "x0");
+    }
+  }
+}
+
+/// Number of fixed steps of about \p h from \p t0 to \p t_end: ceil((t_end - t0) / h), the step
+/// being shrunk to fit. Throws InputError if h is zero, not finite, or points away from t_end.
+inline std::int64_t fixedStepCount(double t0, double t_end, double h) {
+  if (!std::isfinite(h) || h == 0.0) {
+    throw InputError("must be finite and non-zero [s], got " + formatNumber(h), "h");
+  }
+  const double span = t_end - t0;
+  if (span == 0.0) return 0;
+  if ((span > 0.0) != (h > 0.0)) {
+    throw InputError(
+        "must have the sign of t_end - t0 = " + formatNumber(span) + " s, got " + formatNumber(h),
+        "h");
+  }
+  const double n = std::max(1.0, std::ceil(span / h * (1.0 - 1e-12)));
+  if (!(n <= 1e12)) {
+    throw InputError(
+        "gives more than 1e12 steps over " + formatNumber(span) + " s, got " + formatNumber(h),
+        "h");
+  }
+  return static_cast<std::int64_t>(n);
+}
+
+}  // namespace detail
+
+/// Classic 4th-order Runge–Kutta with fixed steps. Holds its work vectors, so reuse one
+/// instance for many solves of dynamic-size states.
+template <OdeState State>
+class Rk4 {
+ public:
+  /// Integrates from (\p t0, \p x0) to \p t_end in ceil((t_end - t0) / h) equal steps (\p h is
+  /// shrunk to fit; its sign must be that of t_end - t0). \p observer: NoObserver or a
+  /// PointObserver. Throws InputError on bad arguments.
+  template <class Rhs, class Observer = NoObserver>
+  requires OdeRhs<Rhs, State> IntegrationResult<State> integrate(Rhs&& rhs, double t0,
+                                                                 const State& x0, double t_end,
+                                                                 double h,
+                                                                 Observer&& observer = Observer{}) {
+    static_assert(detail::kNoObserver<Observer> || PointObserver<Observer, State>,
+                  "the observer must be callable as obs(double t, const State& x)");
+    detail::checkProblem(t0, x0, t_end);
+    const std::int64_t n = detail::fixedStepCount(t0, t_end, h);
+    resize(x0.size());
+    IntegrationResult<State> res;
+    res.x = x0;
+    if constexpr (!detail::kNoObserver<Observer>) observer(t0, std::as_const(res.x));
+    const double hs = n > 0 ? (t_end - t0) / static_cast<double>(n) : 0.0;
+    double t = t0;
+    for (std::int64_t k = 1; k <= n; ++k) {
+      const double t_new = k == n ? t_end : t0 + static_cast<double>(k) * hs;
+      step(rhs, t, res.x, t_new - t);
+      t = t_new;
+      if constexpr (!detail::kNoObserver<Observer>) observer(t, std::as_const(res.x));
+    }
+    res.t = t_end;
+    res.steps_accepted = n;
+    res.rhs_evaluations = 4 * n;
+    return res;
+  }
+
+  /// One RK4 step of size \p h (signed) from (\p t, \p x), in place (4 calls of \p rhs).
+  template <class Rhs>
+  requires OdeRhs<Rhs, State>
+  void step(Rhs&& rhs, double t, State& x, double h) {
+    resize(x.size());
+    const double h2 = 0.5 * h;
+    rhs(t, std::as_const(x), k1_);
+    xs_.noalias() = x + h2 * k1_;
+    rhs(t + h2, std::as_const(xs_), k2_);
+    xs_.noalias() = x + h2 * k2_;
+    rhs(t + h2, std::as_const(xs_), k3_);
+    xs_.noalias() = x + h * k3_;
+    rhs(t + h, std::as_const(xs_), k4_);
+    x += (h / 6.0) * (k1_ + 2.0 * (k2_ + k3_) + k4_);
+  }
+
+ private:
+  void resize(Eigen::Index n) {
+    k1_.resize(n);
+    k2_.resize(n);
+    k3_.resize(n);
+    k4_.resize(n);
+    xs_.resize(n);
+  }
+
+  State k1_;
+  State k2_;
+  State k3_;
+  State k4_;
+  State xs_;
+};
+
+/// Adaptive Dormand–Prince 5(4) with FSAL, Hairer's error norm, PI step-size control, initial
+/// step selection, dense output and event location. Integrates forwards or backwards in
+/// time. Holds its work vectors (reuse one instance for many solves of dynamic-size states);
+/// not thread-safe: use one instance per thread.
+template <OdeState State>
+class Dopri5 {
+ public:
+  /// Throws InputError if \p options is invalid (see validate()).
+  explicit Dopri5(const DopriOptions& options = {}) : options_(options) { validate(options_); }
+
+  [[nodiscard]] const DopriOptions& options() const noexcept { return options_; }
+
+  /// Integrates x' = rhs(t, x) from (\p t0, \p x0) to \p t_end (before t0 to go backwards),
+  /// stopping early at the first terminal event of \p events. Every accepted step is checked
+  /// for crossings of each event (see Event), each located with Brent's method on the dense
+  /// output to DopriOptions::event_time_tol. \p observer: NoObserver, a PointObserver or a
+  /// StepObserver. Throws InputError on bad arguments; failures of the integration itself are
+  /// reported in IntegrationResult::status.
+  template <class Rhs, class Observer = NoObserver>
+  requires OdeRhs<Rhs, State> IntegrationResult<State> integrate(
+      Rhs&& rhs, double t0, const State& x0, double t_end,
+      std::span<const Event<State>> events = {}, Observer&& observer = Observer{}) {
+    static_assert(detail::kNoObserver<Observer> || PointObserver<Observer, State> ||
+                      StepObserver<Observer, State>,
+                  "the observer must be callable as obs(double t, const State& x) or "
+                  "obs(const DopriDenseOutput<State>& step)");
+    detail::checkProblem(t0, x0, t_end);
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      if (!events[i].g) {
+        throw InputError(
+            "event " + std::to_string(i) + " ('" + events[i].name + "') has no function g",
+            "events");
+      }
+    }
+    resize(x0.size());
+    const DopriOptions& o = options_;
+    IntegrationResult<State> res;
+    double t = t0;
+    x_ = x0;
+    notifyPoint(observer, t, x_);
+    if (t_end == t0) {
+      res.t = t;
+      res.x = x_;
+      return res;
+    }
+    const double dir = t_end > t0 ? 1.0 : -1.0;
+    rhs(t, std::as_const(x_), k1_);
+    res.rhs_evaluations = 1;
+    g_.resize(events.size());
+    for (std::size_t i = 0; i < events.size(); ++i) g_[i] = events[i].g(t, x_);
+    candidates_.clear();
+    candidates_.reserve(events.size());
+
+    double h = o.h_init > 0.0 ? std::min(o.h_init, o.h_max) : initialStep(rhs, t, dir, res);
+    const double expo1 = 0.2 - 0.75 * o.beta;
+    const double t_scale = std::max(std::abs(t0), std::abs(t_end));
+    double log_facold = kLogFacoldMin;
+    bool reject = false;
+    for (;;) {
+      if (res.steps_accepted + res.steps_rejected >= o.max_steps) {
+        res.status = IntegrationStatus::kMaxSteps;
+        break;
+      }
+      if (!(0.1 * h > kEps * std::max(std::abs(t), t_scale))) {
+        res.status = IntegrationStatus::kStepSizeUnderflow;
+        break;
+      }
+      // Stretch the step to t_end by up to 1% rather than leave a sliver.
+      const bool last = (t + 1.01 * dir * h - t_end) * dir >= 0.0;
+      if (last) h = std::abs(t_end - t);
+      const double t_new = last ? t_end : t + dir * h;
+      const double hs = last ? t_end - t : dir * h;
+      stages(rhs, t, hs, t_new);
+      xnew_.noalias() = x_ + hs * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
+                                   dopri5::b5 * k5_ + dopri5::b6 * k6_);
+      rhs(t_new, std::as_const(xnew_), k7_);
+      res.rhs_evaluations += 6;
+      // Hairer's controller, fac11 = err^expo1 and fac = fac11 / facold^beta, computed on
+      // logarithms: one log and one exp per step instead of two pows.
+      const double err2 = errorNormSquared(hs);
+      const double log_err = 0.5 * std::log(err2);
+      const double log_fac11 = expo1 * log_err;
+      if (err2 <= 1.0) {
+        const double fac = std::clamp(std::exp(log_fac11 - o.beta * log_facold) / o.safety,
+                                      1.0 / o.fac_max, 1.0 / o.fac_min);
+        double h_new = h / fac;
+        log_facold = std::max(log_err, kLogFacoldMin);
+        ++res.steps_accepted;
+        bool dense_built = false;
+        if (!events.empty() && locateEvents(rhs, events, t0, t, hs, t_new, res, dense_built)) {
+          res.status = IntegrationStatus::kEvent;
+          res.h_next = dir * std::min(h, o.h_max);
+          if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
+            dense_.restrict(res.t);
+            observer(std::as_const(dense_));
+          }
+          notifyPoint(observer, res.t, res.x);
+          return res;
+        }
+        if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
+          if (!dense_built) dense_.build(t, hs, x_, xnew_, k1_, k3_, k4_, k5_, k6_, k7_);
+          observer(std::as_const(dense_));
+        }
+        notifyPoint(observer, t_new, xnew_);
+        x_.swap(xnew_);
+        k1_.swap(k7_);  // FSAL
+        t = t_new;
+        h_new = std::min(h_new, o.h_max);
+        if (reject) h_new = std::min(h_new, h);
+        reject = false;
+        h = h_new;
+        if (last) {
+          res.status = IntegrationStatus::kReachedEnd;
+          break;
+        }
+      } else {
+        h /= std::min(1.0 / o.fac_min, std::exp(log_fac11) / o.safety);
+        reject = true;
+        ++res.steps_rejected;
+      }
+    }
+    res.t = t;
+    res.x = x_;
+    res.h_next = dir * h;
+    return res;
+  }
+
+  /// Dormand–Prince 5th-order solution with fixed steps and no error control: ceil((t_end -
+  /// t0) / h) equal steps (\p h shrunk to fit; its sign must be that of t_end - t0), 6 calls
+  /// of \p rhs per step. For order checks and reproducible reference runs. \p observer:
+  /// NoObserver or a PointObserver. Throws InputError on bad arguments.
+  template <class Rhs, class Observer = NoObserver>
+  requires OdeRhs<Rhs, State> IntegrationResult<State> integrateFixed(
+      Rhs&& rhs, double t0, const State& x0, double t_end, double h,
+      Observer&& observer = Observer{}) {
+    static_assert(detail::kNoObserver<Observer> || PointObserver<Observer, State>,
+                  "the observer must be callable as obs(double t, const State& x)");
+    detail::checkProblem(t0, x0, t_end);
+    const std::int64_t n = detail::fixedStepCount(t0, t_end, h);
+    resize(x0.size());
+    IntegrationResult<State> res;
+    x_ = x0;
+    notifyPoint(observer, t0, x_);
+    const double hs = n > 0 ? (t_end - t0) / static_cast<double>(n) : 0.0;
+    double t = t0;
+    if (n > 0) {
+      rhs(t, std::as_const(x_), k1_);
+      ++res.rhs_evaluations;
+    }
+    for (std::int64_t k = 1; k <= n; ++k) {
+      const double t_new = k == n ? t_end : t0 + static_cast<double>(k) * hs;
+      const double hk = t_new - t;
+      stages(rhs, t, hk, t_new);
+      xnew_.noalias() = x_ + hk * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
+                                   dopri5::b5 * k5_ + dopri5::b6 * k6_);
+      x_.swap(xnew_);
+      t = t_new;
+      res.rhs_evaluations += 5;
+      if (k < n) {
+        rhs(t, std::as_const(x_), k1_);
+        ++res.rhs_evaluations;
+      }
+      notifyPoint(observer, t, x_);
+    }
+    res.t = t_end;
+    res.x = x_;
+    res.steps_accepted = n;
+    return res;
+  }
+
+ private:
+  static constexpr double kEps = std::numeric_limits<double>::epsilon();
+  static constexpr double kLogFacoldMin = -9.210340371976184;  // log(1e-4), Hairer's floor
+
+  struct Candidate {
+    double t;
+    std::size_t index;
+    bool rising;
+  };
+
+  void resize(Eigen::Index n) {
+    x_.resize(n);
+    xnew_.resize(n);
+    xs_.resize(n);
+    xe_.resize(n);
+    k1_.resize(n);
+    k2_.resize(n);
+    k3_.resize(n);
+    k4_.resize(n);
+    k5_.resize(n);
+    k6_.resize(n);
+    k7_.resize(n);
+    dense_.resize(n);
+  }
+
+  template <class Observer>
+  static void notifyPoint(Observer& observer, double t, const State& x) {
+    if constexpr (!detail::kNoObserver<Observer> && PointObserver<Observer, State>) {
+      observer(t, x);
+    }
+  }
+
+  /// Stages 2..6 of a step of size \p h from (\p t, x_), given k1_ = f(t, x_); \p t_new is t+h
+  /// as the caller rounds it (the time of stage 6).
+  template <class Rhs>
+  void stages(Rhs& rhs, double t, double h, double t_new) {
+    using namespace dopri5;
+    xs_.noalias() = x_ + (h * a21) * k1_;
+    rhs(t + c2 * h, std::as_const(xs_), k2_);
+    xs_.noalias() = x_ + h * (a31 * k1_ + a32 * k2_);
+    rhs(t + c3 * h, std::as_const(xs_), k3_);
+    xs_.noalias() = x_ + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+    rhs(t + c4 * h, std::as_const(xs_), k4_);
+    xs_.noalias() = x_ + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+    rhs(t + c5 * h, std::as_const(xs_), k5_);
+    xs_.noalias() = x_ + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+    rhs(t_new, std::as_const(xs_), k6_);
+  }
+
+  /// Square of Hairer's RMS error norm of the step just computed (infinite if not finite).
+  [[nodiscard]] double errorNormSquared(double h) const {
+    using namespace dopri5;
+    const double sum =
+        ((h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_)).array() /
+         (options_.abs_tol + options_.rel_tol * x_.cwiseAbs().cwiseMax(xnew_.cwiseAbs()).array()))
+            .square()
+            .sum();
+    const double err2 = sum / static_cast<double>(x_.size());
+    return std::isfinite(err2) ? err2 : std::numeric_limits<double>::infinity();
+  }
+
+  /// Hairer's HINIT for order 5: a step from the scales of x and f and an estimate of the
+  /// second derivative by one explicit Euler step (one call of \p rhs).
+  template <class Rhs>
+  double initialStep(Rhs& rhs, double t, double dir, IntegrationResult<State>& res) {
+    const DopriOptions& o = options_;
+    const auto sk = o.abs_tol + o.rel_tol * x_.cwiseAbs().array();
+    const double dnf = (k1_.array() / sk).square().sum();
+    const double dny = (x_.array() / sk).square().sum();
+    double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
+    h = std::min(h, o.h_max);
+    xs_.noalias() = x_ + (dir * h) * k1_;
+    rhs(t + dir * h, std::as_const(xs_), k2_);
+    ++res.rhs_evaluations;
+    const double der2 = std::sqrt(((k2_ - k1_).array() / sk).square().sum()) / h;
+    const double der12 = std::max(der2, std::sqrt(dnf));
+    const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
+    h = std::min({100.0 * h, h1, o.h_max});
+    return std::isfinite(h) && h > 0.0 ? h : 1e-6;
+  }
+
+  /// Checks the accepted step [t, t_new] (xnew_, k1_..k7_ filled) for event crossings,
+  /// records the hits in \p res in time order, and returns true if a terminal one stopped the
+  /// integration (res.t and res.x set to it). Builds dense_ if it needs it.
+  template <class Rhs>
+  bool locateEvents(Rhs& rhs, std::span<const Event<State>> events, double t0, double t, double h,
+                    double t_new, IntegrationResult<State>& res, bool& dense_built) {
+    const DopriOptions& o = options_;
+    candidates_.clear();
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const Event<State>& ev = events[i];
+      const double ga = g_[i];
+      const double gb = ev.g(t_new, xnew_);
+      g_[i] = gb;
+      const bool rising = ga < 0.0 && gb >= 0.0;
+      const bool falling = ga > 0.0 && gb <= 0.0;
+      if (!(rising && ev.direction != EventDirection::kFalling) &&
+          !(falling && ev.direction != EventDirection::kRising)) {
+        continue;
+      }
+      if (!dense_built) {
+        dense_.build(t, h, x_, xnew_, k1_, k3_, k4_, k5_, k6_, k7_);
+        dense_built = true;
+      }
+      const auto g_on_step = [&](double tt) {
+        dense_.evaluate(tt, xe_);
+        return ev.g(tt, std::as_const(xe_));
+      };
+      const RootResult root =
+          brentRoot(g_on_step, t, t_new, ga, gb, o.event_time_tol, o.event_max_evaluations);
+      if (std::abs(root.x - t0) <= 2.0 * o.event_time_tol) continue;  // the one we started on
+      candidates_.push_back({root.x, i, rising});
+    }
+    if (candidates_.empty()) return false;
+    const double dir = h > 0.0 ? 1.0 : -1.0;
+    std::stable_sort(
+        candidates_.begin(), candidates_.end(),
+        [dir](const Candidate& a, const Candidate& b) { return dir * a.t < dir * b.t; });
+    for (const Candidate& c : candidates_) {
+      EventHit<State> hit;
+      hit.index = c.index;
+      hit.t = c.t;
+      hit.rising = c.rising;
+      hit.terminal = events[c.index].terminal;
+      if (o.refine_event_state && c.t != t) {
+        // One Dormand–Prince step from (t, x_) to the event time; k1_ is still f(t, x_).
+        const double he = c.t - t;
+        stages(rhs, t, he, c.t);
+        res.rhs_evaluations += 5;
+        hit.x = x_ + he * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
+                           dopri5::b5 * k5_ + dopri5::b6 * k6_);
+      } else {
+        hit.x.resize(x_.size());
+        dense_.evaluate(c.t, hit.x);
+      }
+      res.events.push_back(std::move(hit));
+      if (res.events.back().terminal) {
+        res.t = c.t;
+        res.x = res.events.back().x;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  DopriOptions options_;
+  State x_;     // state at the start of the current step
+  State xnew_;  // 5th-order solution at its end
+  State xs_;    // stage argument
+  State xe_;    // dense output sample for event functions
+  State k1_;
+  State k2_;
+  State k3_;
+  State k4_;
+  State k5_;
+  State k6_;
+  State k7_;
+  DopriDenseOutput<State> dense_;
+  std::vector<double> g_;              // event functions at the start of the current step
+  std::vector<Candidate> candidates_;  // crossings found in the current step
+};
+
+/// Rk4<State>::integrate() with a temporary integrator.
+template <OdeState State, class Rhs, class Observer = NoObserver>
+requires OdeRhs<Rhs, State> IntegrationResult<State> integrateRk4(
+    Rhs&& rhs, double t0, const State& x0, double t_end, double h,
+    Observer&& observer = Observer{}) {
+  Rk4<State> rk4;
+  return rk4.integrate(std::forward<Rhs>(rhs), t0, x0, t_end, h, std::forward<Observer>(observer));
+}
+
+/// Dopri5<State>::integrate() with a temporary integrator.
+template <OdeState State, class Rhs, class Observer = NoObserver>
+requires OdeRhs<Rhs, State> IntegrationResult<State> integrateDopri5(
+    Rhs&& rhs, double t0, const State& x0, double t_end, const DopriOptions& options = {},
+    std::type_identity_t<std::span<const Event<State>>> events = {},
+    Observer&& observer = Observer{}) {
+  Dopri5<State> dopri(options);
+  return dopri.integrate(std::forward<Rhs>(rhs), t0, x0, t_end, events,
+                         std::forward<Observer>(observer));
+}
+
+}  // namespace cliffhop::dynamics

@@ -1,0 +1,52 @@
+#include "cliffhop/dynamics/hop_shooting.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/dynamics/hop_optimizer.hpp"
+
+namespace cliffhop::dynamics {
+namespace {
+
+HopRequest marsHop(const Eigen::Vector3d& target) {
+  HopRequest r;
+  r.start_W = Eigen::Vector3d(0, r.robot.radius(), 0);
+  r.target_W = target;
+  return r;
+}
+
+TEST(HopShooting, StraightUpIsTheBurnCoastClosedForm) {
+  const HopRequest req = marsHop({0, 0.15, 1.27});
+  const HopSolution s = optimizeHopShooting(req);
+  ASSERT_EQ(s.status, HopStatus::kOptimal) << s.reason;
+  const auto ref =
+      burnCoastForRise(3.0, req.robot.thruster.thrust_max, req.robot.thruster.isp, 3.71, 1.27);
+  EXPECT_NEAR(s.propellant / ref->propellant, 1.0, 1e-4);
+  EXPECT_NEAR(s.flight_time / ref->flight_time, 1.0, 1e-3);
+}
+
+TEST(HopShooting, AgreesWithTheIpoptCollocation) {
+  // Two methods, one problem: the propellant agrees to a fraction of a per cent (the shooting
+  // steers linearly in angle, the collocation freely, so the collocation may be a hair lower).
+  for (const Eigen::Vector3d& target :
+       {Eigen::Vector3d(0.5, 0.15, 1.27), Eigen::Vector3d(1.0, 0.15, 1.0),
+        Eigen::Vector3d(-0.8, 0.15, 2.5)}) {
+    const HopRequest req = marsHop(target);
+    const HopSolution a = optimizeHop(req);
+    const HopSolution b = optimizeHopShooting(req);
+    ASSERT_EQ(a.status, HopStatus::kOptimal) << a.reason;
+    ASSERT_EQ(b.status, HopStatus::kOptimal) << b.reason;
+    EXPECT_NEAR(b.propellant / a.propellant, 1.0, 0.005) << target.transpose();
+    EXPECT_GE(b.propellant, b.impulsive_bound);
+  }
+}
+
+TEST(HopShooting, InfeasibleThrustIsReported) {
+  HopRequest req = marsHop({0, 0.15, 1.0});
+  req.robot.thruster.thrust_max = 5.0;  // below the 11.1 N weight
+  const HopSolution s = optimizeHopShooting(req);
+  EXPECT_EQ(s.status, HopStatus::kInfeasible);
+}
+
+}  // namespace
+}  // namespace cliffhop::dynamics
