@@ -13,4 +13,7 @@ using Runner = std::function<int()>;
 /// `cliffhop params`: the resolved parameters of a run.
 Runner addParamsCommand(CLI::App& app);
 
+/// `cliffhop montecarlo`: probability of formation failure and critical spine counts.
+Runner addMonteCarloCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

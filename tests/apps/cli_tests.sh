@@ -74,5 +74,52 @@ check "no file left" test ! -e "$tmp/never.yaml"
 check "unwritable out exits 2" run 2 params --yaml --out "$tmp/no/such/dir/p.yaml"
 check "unwritable out message" has "does not exist" "$tmp/err"
 
+# Monte Carlo probability of formation failure (Figs. 12-13).
+check "help lists montecarlo" run 0 --help
+check "help names montecarlo" has "montecarlo" "$tmp/out"
+check "montecarlo help" run 0 montecarlo --help
+check "montecarlo help explains --spines" has "--spines" "$tmp/out"
+check "montecarlo table" run 0 montecarlo --robots 2 --failing 1 --spines 12-16 --trials 20000 --seed 5
+check "montecarlo table has critical" has "Critical spines" "$tmp/out"
+check "montecarlo json" run 0 montecarlo --robots 2,6 --failing 1 --spines 1-40 --trials 20000 --seed 5 --threads 2 --json --csv "$tmp/mc.csv"
+cp "$tmp/out" "$tmp/mc1.json"
+check "montecarlo json keys and critical 14" python3 -c "
+import json
+d = json.load(open('$tmp/mc1.json'))
+assert set(['rows', 'critical_spines', 'model', 'seed', 'capacity_distribution', 'body']) <= set(d), d.keys()
+assert d['model'] == 'shared' and d['seed'] == 5 and d['body'] == 'mars'
+assert d['capacity_distribution']['name'] == 'uniform'
+assert len(d['rows']) == 80
+for r in d['rows']:
+    assert set(['robots', 'failing', 'spines', 'trials', 'p_fail', 'ci_low', 'ci_high']) <= set(r)
+    assert 0 <= r['ci_low'] <= r['p_fail'] <= r['ci_high'] <= 1
+crit = {(c['robots'], c['failing']): c['spines'] for c in d['critical_spines']}
+assert crit == {(2, 1): 14, (6, 1): 8}, crit
+"
+check "montecarlo csv written" has "robots,failing,spines,trials,failures,p_fail,ci_low,ci_high" "$tmp/mc.csv"
+check "montecarlo csv rows" test "$(wc -l <"$tmp/mc.csv")" -eq 81
+check "montecarlo same counts on 1 thread" run 0 montecarlo --robots 2,6 --failing 1 --spines 1-40 --trials 20000 --seed 5 --threads 1 --json
+check "montecarlo thread count does not change the answer" cmp -s "$tmp/mc1.json" "$tmp/out"
+check "montecarlo json stdout only json" python3 -c "import json; json.load(open('$tmp/out'))"
+check "montecarlo bad range exits 2" run 2 montecarlo --spines 40-1
+check "montecarlo bad range message" has "'--spines' range '40-1' runs backwards" "$tmp/err"
+check "montecarlo bad list exits 2" run 2 montecarlo --robots 2,x
+check "montecarlo bad list message" has "'--robots' must be a range a-b or a list" "$tmp/err"
+check "montecarlo robots out of range" run 2 montecarlo --robots 2-9
+check "montecarlo robots message" has "'--robots' must be in 2-8, got 9" "$tmp/err"
+check "montecarlo failing too many" run 2 montecarlo --robots 2 --failing 2
+check "montecarlo failing message" has "'--failing' must be less than the number of robots" "$tmp/err"
+check "montecarlo zero trials" run 2 montecarlo --trials 0
+check "montecarlo trials message" has "'--trials'" "$tmp/err"
+check "montecarlo tethered not built" run 2 montecarlo --model tethered
+check "montecarlo tethered message" has "model 'tethered' needs the tether statics, not built yet" "$tmp/err"
+check "montecarlo unknown model" run 2 montecarlo --model sharde
+check "montecarlo unknown model message" has "got 'sharde'" "$tmp/err"
+check "montecarlo unknown body" run 2 montecarlo --body pluto
+check "montecarlo unknown body message" has "'--body'" "$tmp/err"
+check "montecarlo moon" run 0 montecarlo --body moon --robots 2 --spines 5-10 --trials 2000 --json
+check "montecarlo moon echoed" has '"body": "moon"' "$tmp/out"
+check "montecarlo unwritable csv exits 2" run 2 montecarlo --robots 2 --spines 14 --trials 100 --csv "$tmp/no/such/dir/mc.csv"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

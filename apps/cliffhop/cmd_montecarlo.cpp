@@ -1,0 +1,299 @@
+// `cliffhop montecarlo`: the probability that a formation falls when robots fail to grip
+// (paper Figs. 12-13), estimated by Monte Carlo, and the critical number of spines per robot.
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "cliffhop/core/atomic_file.hpp"
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/body.hpp"
+#include "cliffhop/planner/montecarlo.hpp"
+#include "commands.hpp"
+
+namespace cliffhop::app {
+
+namespace {
+
+constexpr std::size_t kMaxListLength = 100000;
+
+int parseInt(std::string_view text, const std::string& option, const std::string& whole) {
+  int value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc{} || ptr != end) {
+    throw InputError("must be a range a-b or a list a,b,c of whole numbers, got '" + whole + "'",
+                     option);
+  }
+  return value;
+}
+
+/// "2-6", "1,3,5" or a mix ("1-3,8") as the list of integers it names.
+std::vector<int> parseList(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  if (text.empty()) {
+    throw InputError("must be a range a-b or a list a,b,c of whole numbers, got ''", option);
+  }
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item(text.data() + start, comma - start);
+    const std::size_t dash = item.find('-', 1);  // a leading '-' is a sign, left to the checks
+    if (dash == std::string_view::npos) {
+      out.push_back(parseInt(item, option, text));
+    } else {
+      const int a = parseInt(item.substr(0, dash), option, text);
+      const int b = parseInt(item.substr(dash + 1), option, text);
+      if (a > b) {
+        throw InputError("range '" + std::string(item) + "' runs backwards (write " +
+                             std::to_string(b) + "-" + std::to_string(a) + ")",
+                         option);
+      }
+      if (static_cast<std::size_t>(b - a) >= kMaxListLength) {
+        throw InputError("range '" + std::string(item) + "' is too long", option);
+      }
+      for (int v = a; v <= b; ++v) out.push_back(v);
+    }
+    if (out.size() > kMaxListLength) throw InputError("names too many values", option);
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::string csvOf(const planner::MonteCarloResult& r) {
+  std::ostringstream out;
+  out << "robots,failing,spines,trials,failures,p_fail,ci_low,ci_high\n";
+  for (const auto& f : r.rows) {
+    out << f.robots << ',' << f.failing << ',' << f.spines << ',' << f.trials << ',' << f.failures
+        << ',' << formatNumber(f.p_fail) << ',' << formatNumber(f.ci_low) << ','
+        << formatNumber(f.ci_high) << '\n';
+  }
+  return out.str();
+}
+
+nlohmann::ordered_json capacityJson(const planner::CapacityDistribution& d) {
+  nlohmann::ordered_json j;
+  j["name"] = d.name();
+  switch (d.kind) {
+    case planner::CapacityDistribution::Kind::kUniform:
+      j["lo_n"] = d.lo;
+      j["hi_n"] = d.hi;
+      break;
+    case planner::CapacityDistribution::Kind::kNormal:
+      j["mean_n"] = d.mean;
+      j["sd_n"] = d.sd;
+      j["lo_n"] = d.lo;
+      j["hi_n"] = d.hi;
+      break;
+    case planner::CapacityDistribution::Kind::kFixed:
+      j["value_n"] = d.mean;
+      break;
+  }
+  j["description"] = d.describe();
+  return j;
+}
+
+/// Progress on stderr: redrawn in place on a terminal (after 0.3 s), a line every 10 % in a
+/// log once the run has taken more than a second; nothing for short runs.
+class Progress {
+ public:
+  Progress() : tty_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
+  ~Progress() {
+    if (drawn_) std::cerr << '\n';
+  }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void operator()(double fraction) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (tty_) {
+      if (elapsed < 0.3 && !drawn_) return;
+      std::cerr << "\rmontecarlo: " << percent << " % (" << formatNumber(elapsed, 2) << " s)"
+                << std::flush;
+      drawn_ = true;
+    } else if (elapsed >= 1.0 && percent / 10 > last_decile_) {
+      last_decile_ = percent / 10;
+      std::cerr << "montecarlo: " << percent << " % (" << formatNumber(elapsed, 2) << " s)\n";
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool tty_;
+  Clock::time_point start_;
+  bool drawn_{false};
+  int last_decile_{0};
+};
+
+}  // namespace
+
+Runner addMonteCarloCommand(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    std::string body;
+    std::string robots{"2-6"};
+    std::string failing{"1"};
+    std::string spines{"1-40"};
+    std::int64_t trials{100000};
+    std::string model{"shared"};
+    std::uint64_t seed{1};
+    int threads{0};
+    std::string capacity{"uniform"};
+    double capacity_sd{0.25};
+    std::string csv;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "montecarlo",
+      "Probability that the formation falls when robots fail to grip (paper Figs. 12-13), by "
+      "Monte Carlo over the spine capacities, and the critical number of spines per robot: the "
+      "largest count whose P(fail) is at least 0.5. Same seed, same counts, for any --threads.");
+  addCommonOptions(*sub, opts->common);
+  sub->add_option("--body", opts->body,
+                  "celestial body, overriding the scenario's: " + dynamics::knownBodyNames());
+  sub->add_option("--robots", opts->robots, "robots in the formation N, 2-8: a range 2-6 or list")
+      ->capture_default_str();
+  sub->add_option("--failing", opts->failing,
+                  "robots failing to grip k (pairs with k >= N are skipped): a range or list")
+      ->capture_default_str();
+  sub->add_option("--spines", opts->spines,
+                  "engaged spines per anchored robot S: a range 1-40 or a list 1,3,5")
+      ->capture_default_str();
+  sub->add_option("--trials", opts->trials, "trials per (N, k, S)")->capture_default_str();
+  sub->add_option("--model", opts->model,
+                  "load model: shared (the paper: anchors share N m g); tethered and dynamic are "
+                  "not built yet")
+      ->capture_default_str();
+  sub->add_option("--seed", opts->seed, "seed of the whole run")->capture_default_str();
+  sub->add_option("--threads", opts->threads, "worker threads, 0 for all cores")
+      ->capture_default_str();
+  sub->add_option("--capacity", opts->capacity,
+                  "one spine's capacity: uniform over microspines.capacity_n, normal (mean "
+                  "capacity_mean_n, sd --capacity-sd, truncated to capacity_n) or fixed "
+                  "(capacity_mean_n)")
+      ->capture_default_str();
+  sub->add_option("--capacity-sd", opts->capacity_sd,
+                  "standard deviation of --capacity normal before truncation [N]")
+      ->capture_default_str();
+  sub->add_option("--csv", opts->csv, "also write every row to this CSV file (atomically)");
+
+  return [opts]() {
+    planner::Scenario scenario = resolveScenario(opts->common);
+    if (!opts->body.empty()) {
+      const auto body = dynamics::findBody(opts->body);
+      if (!body) {
+        throw InputError(
+            "must be one of " + dynamics::knownBodyNames() + ", got '" + opts->body + "'",
+            "--body");
+      }
+      scenario.body = *body;
+    }
+    planner::MonteCarloOptions mc = planner::monteCarloOptionsFor(scenario);
+    mc.robots = parseList(opts->robots, "--robots");
+    mc.failing = parseList(opts->failing, "--failing");
+    mc.spines = parseList(opts->spines, "--spines");
+    mc.trials = opts->trials;
+    mc.seed = opts->seed;
+    mc.threads = opts->threads;
+    const auto& spines = scenario.microspines;
+    if (opts->capacity == "uniform") {
+      mc.capacity = planner::CapacityDistribution::uniform(spines.capacity.lo, spines.capacity.hi);
+    } else if (opts->capacity == "normal") {
+      mc.capacity = planner::CapacityDistribution::normal(spines.capacity_mean, opts->capacity_sd,
+                                                          spines.capacity.lo, spines.capacity.hi);
+    } else if (opts->capacity == "fixed") {
+      mc.capacity = planner::CapacityDistribution::fixed(spines.capacity_mean);
+    } else {
+      throw InputError("must be one of uniform, normal, fixed, got '" + opts->capacity + "'",
+                       "--capacity");
+    }
+
+    std::unique_ptr<planner::LoadModel> model;
+    planner::MonteCarloResult result;
+    try {
+      model = planner::makeLoadModel(opts->model, scenario);
+      mc.validate();
+      Progress progress;
+      result = planner::runMonteCarlo(mc, *model, [&](double f) { progress(f); });
+    } catch (const InputError& e) {
+      // Name the command-line option, not the library's field.
+      std::string key = e.key();
+      if (key.rfind("capacity.sd", 0) == 0) {
+        key = "--capacity-sd";
+      } else if (key.rfind("capacity", 0) == 0) {
+        key = "--capacity (" + key + ")";
+      } else if (key == "robot.mass_kg" || key == "body.surface_gravity_m_s2") {
+        // from the scenario: keep its key
+      } else if (!key.empty()) {
+        key = "--" + key;
+      }
+      throw InputError(e.detail(), key, e.file(), e.line());
+    }
+
+    if (!opts->csv.empty()) writeTextFileAtomically(opts->csv, csvOf(result));
+
+    if (opts->common.json) {
+      nlohmann::ordered_json j;
+      j["model"] = result.model;
+      j["seed"] = mc.seed;
+      j["capacity_distribution"] = capacityJson(mc.capacity);
+      j["body"] = scenario.body.name;
+      j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
+      j["robot_mass_kg"] = scenario.robot.mass;
+      j["trials"] = mc.trials;
+      j["rows"] = nlohmann::ordered_json::array();
+      for (const auto& f : result.rows) {
+        j["rows"].push_back({{"robots", f.robots},
+                             {"failing", f.failing},
+                             {"spines", f.spines},
+                             {"trials", f.trials},
+                             {"failures", f.failures},
+                             {"p_fail", f.p_fail},
+                             {"ci_low", f.ci_low},
+                             {"ci_high", f.ci_high}});
+      }
+      j["critical_spines"] = nlohmann::ordered_json::array();
+      for (const auto& c : result.critical) {
+        j["critical_spines"].push_back({{"robots", c.robots},
+                                        {"failing", c.failing},
+                                        {"spines", c.spines},
+                                        {"bracketed", c.bracketed}});
+      }
+      printJson(j);
+      return int{kExitOk};
+    }
+
+    std::cout << "P(formation falls), model " << result.model << ", " << scenario.body.name
+              << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
+              << formatNumber(scenario.robot.mass) << " kg, spine capacity "
+              << mc.capacity.describe() << ", " << mc.trials << " trials a row, seed " << mc.seed
+              << "\n\n";
+    Table t({"robots", "failing", "spines", "p_fail", "95% low", "95% high"});
+    for (const auto& f : result.rows) {
+      t.add({std::to_string(f.robots), std::to_string(f.failing), std::to_string(f.spines),
+             formatNumber(f.p_fail, 4), formatNumber(f.ci_low, 4), formatNumber(f.ci_high, 4)});
+    }
+    t.print(std::cout);
+    std::cout << "\nCritical spines per robot (largest S with P(fail) >= 0.5)\n\n";
+    Table c({"robots", "failing", "spines", "note"});
+    for (const auto& k : result.critical) {
+      c.add({std::to_string(k.robots), std::to_string(k.failing), std::to_string(k.spines),
+             k.bracketed ? "" : "not bracketed by the tested spine counts"});
+    }
+    c.print(std::cout);
+    if (!opts->csv.empty()) std::cerr << "wrote " << opts->csv << "\n";
+    return int{kExitOk};
+  };
+}
+
+}  // namespace cliffhop::app
