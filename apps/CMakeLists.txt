@@ -4,6 +4,8 @@ add_executable(cliffhop
   cliffhop/main.cpp
   cliffhop/cli.cpp
   cliffhop/cmd_params.cpp
-  cliffhop/cmd_montecarlo.cpp)
+  cliffhop/cmd_montecarlo.cpp
+  cliffhop/cmd_hop.cpp
+  cliffhop/cmd_reach.cpp)
 target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::build_flags)
 install(TARGETS cliffhop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

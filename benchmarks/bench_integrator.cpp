@@ -127,9 +127,10 @@ void BM_CliffhopDopri5(benchmark::State& state, double tol) {
   state.counters["rhs"] = static_cast<double>(solve.rhs);
   state.counters["err"] = (solve.x - reference()).norm();
 }
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol_1e - 9, 1e-9)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol_3e - 10, 3e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol_1e - 10, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol5e10, 5e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol3e10, 3e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol1e10, 1e-10)->Unit(benchmark::kMicrosecond);
 
 // The same hop with a dynamic-size state (heap vectors, sized once per solve).
 void BM_CliffhopDopri5Dynamic(benchmark::State& state) {
@@ -180,14 +181,16 @@ void BM_OdeintDopri5Controlled(benchmark::State& state, double tol) {
     return odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<ArrayState>());
   });
 }
-BENCHMARK_CAPTURE(BM_OdeintDopri5Controlled, tol_1e - 9, 1e-9)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OdeintDopri5Controlled, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
 
 void BM_OdeintDopri5Dense(benchmark::State& state, double tol) {
   odeintHop(state, [tol] {
     return odeint::make_dense_output(tol, tol, odeint::runge_kutta_dopri5<ArrayState>());
   });
 }
-BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol_1e - 9, 1e-9)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol3e10, 3e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol1e10, 1e-10)->Unit(benchmark::kMicrosecond);
 
 // Sanity of the reference: our DOPRI5 at a tolerance far below the errors measured above.
 void BM_ReferenceCrossCheck(benchmark::State& state) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <iostream>
 
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/body.hpp"
 #include "cliffhop/planner/scenario_io.hpp"
 
 namespace cliffhop::app {
@@ -19,6 +22,50 @@ void addCommonOptions(CLI::App& sub, CommonOptions& opts, bool with_scenario) {
 planner::Scenario resolveScenario(const CommonOptions& opts) {
   if (opts.scenario_file.empty()) return planner::defaultScenario();
   return planner::loadScenario(opts.scenario_file);
+}
+
+void addRobotOverrides(CLI::App& sub, RobotOverrides& o) {
+  sub.add_option("--body", o.body,
+                 "celestial body: " + dynamics::knownBodyNames() + " (default: the scenario's)");
+  sub.add_option("--thrust-max", o.thrust_max, "largest thrust of the engine [N]");
+  sub.add_option("--isp", o.isp, "specific impulse of the engine [s]");
+  sub.add_option("--mass", o.mass, "robot mass at take-off, propellant included [kg]");
+}
+
+void checkOption(const char* option, double value, const Bounds& bounds, const char* unit) {
+  if (!bounds.contains(value)) {
+    throw InputError("must be " + bounds.describe() + " " + unit + ", got " + formatNumber(value),
+                     option);
+  }
+}
+
+void applyRobotOverrides(const RobotOverrides& o, planner::Scenario& s) {
+  if (!o.body.empty()) {
+    auto b = dynamics::findBody(o.body);
+    if (!b) {
+      throw InputError(
+          "names no known body: '" + o.body + "' (known: " + dynamics::knownBodyNames() + ")",
+          "--body");
+    }
+    s.body = *b;
+  }
+  if (o.thrust_max) {
+    checkOption("--thrust-max", *o.thrust_max, Bounds::positive(), "N");
+    s.robot.thruster.thrust_max = *o.thrust_max;
+  }
+  if (o.isp) {
+    checkOption("--isp", *o.isp, Bounds::positive(), "s");
+    s.robot.thruster.isp = *o.isp;
+  }
+  if (o.mass) {
+    checkOption("--mass", *o.mass, Bounds::positive(), "kg");
+    s.robot.mass = *o.mass;
+  }
+  try {
+    s.robot.validate();
+  } catch (const InputError& e) {
+    throw InputError(e.detail() + " (after --mass/--thrust-max/--isp)", "robot." + e.key());
+  }
 }
 
 void Table::print(std::ostream& out, std::size_t max_last) const {

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cliffhop/core/fields.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::app {
@@ -33,6 +34,24 @@ void addCommonOptions(CLI::App& sub, CommonOptions& opts, bool with_scenario = t
 
 /// The scenario named by --scenario, or the built-in default. Throws InputError.
 [[nodiscard]] planner::Scenario resolveScenario(const CommonOptions& opts);
+
+/// Options that override the scenario's body and robot for one run.
+struct RobotOverrides {
+  std::string body;                  ///< --body NAME
+  std::optional<double> thrust_max;  ///< --thrust-max [N]
+  std::optional<double> isp;         ///< --isp [s]
+  std::optional<double> mass;        ///< --mass [kg]
+};
+
+/// Add --body, --thrust-max, --isp and --mass to \p sub.
+void addRobotOverrides(CLI::App& sub, RobotOverrides& o);
+
+/// Apply \p o to \p s and check the result; throws InputError naming the option.
+void applyRobotOverrides(const RobotOverrides& o, planner::Scenario& s);
+
+/// A number given on the command line: finite and within \p bounds, else InputError naming
+/// the option (e.g. "--rise").
+void checkOption(const char* option, double value, const Bounds& bounds, const char* unit);
 
 /// A table for people: left-aligned text columns, right-aligned numbers.
 class Table {

@@ -16,4 +16,10 @@ Runner addParamsCommand(CLI::App& app);
 /// `cliffhop montecarlo`: probability of formation failure and critical spine counts.
 Runner addMonteCarloCommand(CLI::App& app);
 
+/// `cliffhop hop`: one optimised hop, cross-checked and replayed in 6-DOF.
+Runner addHopCommand(CLI::App& app);
+
+/// `cliffhop reach`: how high one hop on a given propellant climbs (Fig. 4).
+Runner addReachCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

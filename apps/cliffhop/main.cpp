@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   auto add = [&](Runner r) { commands.emplace_back(app.get_subcommands({}).back(), std::move(r)); };
   add(addParamsCommand(app));
   add(addMonteCarloCommand(app));
+  add(addHopCommand(app));
+  add(addReachCommand(app));
 
   try {
     app.parse(argc, argv);

@@ -121,5 +121,53 @@ check "montecarlo moon" run 0 montecarlo --body moon --robots 2 --spines 5-10 --
 check "montecarlo moon echoed" has '"body": "moon"' "$tmp/out"
 check "montecarlo unwritable csv exits 2" run 2 montecarlo --robots 2 --spines 14 --trials 100 --csv "$tmp/no/such/dir/mc.csv"
 
+# cliffhop hop: the headline hop against the closed form, JSON keys, exit codes.
+check "hop help" run 0 hop --help
+check "hop help has units" has "[m]" "$tmp/out"
+check "hop json" run 0 hop --rise 1.27 --json
+check "hop json keys" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ["body", "rise_m", "propellant_kg", "flight_time_s", "burn_time_s", "impulsive_bound_kg",
+          "solver", "status", "solve_time_s", "cross_check", "validation"]:
+    assert k in d, k
+assert d["status"] == "optimal" and d["body"] == "mars"
+assert abs(d["propellant_kg"] - 0.005) < 5e-5, d["propellant_kg"]        # the paper's 5 g
+assert abs(d["flight_time_s"] - 1.5) < 0.01, d["flight_time_s"]          # in 1.5 s
+assert abs(d["closed_form"]["difference_percent"]) < 0.5
+assert d["propellant_kg"] > d["impulsive_bound_kg"]
+assert abs(d["cross_check"]["difference_percent"]) < 0.5
+assert d["validation"]["landing_error_m"] < 0.01
+PY
+check "hop trajectory csv" run 0 hop --rise 1.0 --across 0.5 --trajectory "$tmp/traj.csv"
+check "trajectory header" has "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,thrust_x_n" "$tmp/traj.csv"
+check "trajectory has quaternion and wheels" has "qw,qx,qy,qz,wheel_x_rad_s" "$tmp/traj.csv"
+check "hop with nlopt primary" run 0 hop --rise 1.27 --solver nlopt --json
+check "nlopt primary named" has '"solver": "nlopt-slsqp"' "$tmp/out"
+check "hop weak thruster exits 3" run 3 hop --rise 1.0 --thrust-max 10 --json
+check "weak thruster says why" has "thrust-to-weight" "$tmp/out"
+check "hop bad solver exits 2" run 2 hop --rise 1 --solver cplex
+check "hop missing rise exits 2" run 2 hop
+check "hop negative mass exits 2" run 2 hop --rise 1 --mass -3
+check "hop negative mass named" has "'--mass' must be > 0 kg, got -3" "$tmp/err"
+check "hop nan rise exits 2" run 2 hop --rise nan
+check "hop unknown body exits 2" run 2 hop --rise 1 --body vulcan
+check "hop unknown body named" has "'--body' names no known body: 'vulcan'" "$tmp/err"
+
+# cliffhop reach: Fig. 4, every body, escape flagged.
+check "reach json" run 0 reach --json
+check "reach every body" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+names = [b["body"] for b in d["bodies"]]
+assert names == ["mars", "moon", "ceres", "phobos", "earth"], names
+mars = d["bodies"][0]
+assert abs(mars["rise_m"] - 1.27) < 0.005 and abs(mars["flight_time_s"] - 1.5) < 0.01
+assert all(not b["escapes"] for b in d["bodies"])
+PY
+check "reach phobos escape" run 0 reach --body phobos --propellant-kg 0.05 --json
+check "escape flagged" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['escapes'] and d['rise_m'] is None"
+check "reach too much propellant exits 2" run 2 reach --propellant-kg 5
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,0 +1,199 @@
+// `cliffhop hop`: one least-propellant hop, optimised by Ipopt (or NLopt), cross-checked by
+// the other optimiser and proven by replaying it in the 6-DOF model.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli.hpp"
+#include "cliffhop/core/atomic_file.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/dynamics/hop_replay.hpp"
+#include "cliffhop/dynamics/hop_shooting.hpp"
+#include "commands.hpp"
+
+namespace cliffhop::app {
+namespace {
+
+using dynamics::HopSolution;
+using dynamics::HopStatus;
+
+void writeTrajectoryCsv(const std::string& path, const dynamics::HopReplay& replay) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,thrust_x_n,thrust_y_n,thrust_z_n,"
+           "qw,qx,qy,qz,wheel_x_rad_s,wheel_y_rad_s,wheel_z_rad_s\n";
+    out.precision(10);
+    for (const auto& s : replay.samples) {
+      const auto& x = s.state;
+      out << s.t << ',' << x.p_W.x() << ',' << x.p_W.y() << ',' << x.p_W.z() << ',' << x.v_W.x()
+          << ',' << x.v_W.y() << ',' << x.v_W.z() << ',' << x.mass << ',' << s.thrust_W.x() << ','
+          << s.thrust_W.y() << ',' << s.thrust_W.z() << ',' << x.q_WB.w() << ',' << x.q_WB.x()
+          << ',' << x.q_WB.y() << ',' << x.q_WB.z() << ',' << s.wheel_speed.x() << ','
+          << s.wheel_speed.y() << ',' << s.wheel_speed.z() << '\n';
+    }
+  });
+}
+
+double percent(double a, double b) { return b != 0.0 ? 100.0 * (a - b) / b : 0.0; }
+
+}  // namespace
+
+Runner addHopCommand(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    RobotOverrides robot;
+    double rise{0.0};
+    double across{0.0};
+    std::string solver{"ipopt"};
+    std::string trajectory;
+    double clearance{0.0};
+    std::optional<double> touchdown_speed;
+    bool no_cross_check{false};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "hop",
+      "Optimise one least-propellant hop up a wall from rest at the origin to (across, rise), "
+      "on a flat vertical wall unless a terrain is given. The other optimiser cross-checks the "
+      "result and a 6-DOF simulation with the PD attitude loop replays it. Exit code 3 when no "
+      "hop can meet the request.");
+  addCommonOptions(*sub, o->common);
+  addRobotOverrides(*sub, o->robot);
+  sub->add_option("--rise", o->rise, "height of the target above the start [m]")->required();
+  sub->add_option("--across", o->across, "distance of the target along the wall [m]");
+  sub->add_option("--solver", o->solver,
+                  "primary optimiser: ipopt (collocation) or nlopt (shooting)")
+      ->check(CLI::IsMember({"ipopt", "nlopt"}));
+  sub->add_option("--clearance", o->clearance,
+                  "extra clearance from the wall in mid-flight, tapered to 0 at the ends [m]");
+  sub->add_option("--touchdown-speed", o->touchdown_speed,
+                  "fastest arrival allowed [m/s] (default: the spines' touchdown_speed_max)");
+  sub->add_flag("--no-cross-check", o->no_cross_check, "skip the second optimiser");
+  sub->add_option("--trajectory", o->trajectory,
+                  "write the replayed 6-DOF trajectory as CSV (t, position, velocity, mass, "
+                  "thrust, attitude quaternion, wheel speeds)");
+
+  return [o]() {
+    planner::Scenario s = resolveScenario(o->common);
+    applyRobotOverrides(o->robot, s);
+    checkOption("--rise", o->rise, Bounds::any(), "m");
+    checkOption("--across", o->across, Bounds::any(), "m");
+    checkOption("--clearance", o->clearance, Bounds::nonNegative(), "m");
+
+    dynamics::HopRequest req;
+    req.robot = s.robot;
+    req.gravity = dynamics::GravityField::of(s.body);
+    req.start_W = Eigen::Vector3d(0.0, s.robot.radius(), 0.0);
+    req.target_W = Eigen::Vector3d(o->across, s.robot.radius(), o->rise);
+    req.limits.clearance_margin = o->clearance;
+    req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+    if (o->touchdown_speed) {
+      checkOption("--touchdown-speed", *o->touchdown_speed, Bounds::positive(), "m/s");
+      req.limits.touchdown_speed_max = *o->touchdown_speed;
+    }
+    if (std::hypot(o->across, o->rise) < 1e-6) {
+      throw InputError("and --across put the target on the start; give a hop of some length",
+                       "--rise");
+    }
+
+    const bool ipopt_first = o->solver == "ipopt";
+    const HopSolution primary =
+        ipopt_first ? dynamics::optimizeHop(req) : dynamics::optimizeHopShooting(req);
+    std::optional<HopSolution> other;
+    if (!o->no_cross_check && primary.status == HopStatus::kOptimal) {
+      other = ipopt_first ? dynamics::optimizeHopShooting(req) : dynamics::optimizeHop(req);
+    }
+    std::optional<dynamics::HopReplay> replay;
+    if (primary.status == HopStatus::kOptimal) replay = dynamics::replayHop(primary, req);
+    std::optional<dynamics::BurnCoastHop> closed;
+    if (o->across == 0.0 && o->rise > 0.0 && req.gravity.isUniform()) {
+      closed = dynamics::burnCoastForRise(req.takeoffMass(), s.robot.thruster.thrust_max,
+                                          s.robot.thruster.isp, s.body.surface_gravity, o->rise);
+    }
+    if (replay && !o->trajectory.empty()) writeTrajectoryCsv(o->trajectory, *replay);
+
+    const bool ok = primary.status == HopStatus::kOptimal;
+    if (o->common.json) {
+      nlohmann::ordered_json j;
+      j["body"] = s.body.name;
+      j["rise_m"] = o->rise;
+      j["across_m"] = o->across;
+      j["status"] = dynamics::toString(primary.status);
+      if (!ok) j["reason"] = primary.reason;
+      j["solver"] = primary.solver;
+      j["propellant_kg"] = primary.propellant;
+      j["flight_time_s"] = primary.flight_time;
+      j["burn_time_s"] = primary.burn_time;
+      j["touchdown_speed_m_s"] = primary.touchdown_speed;
+      j["impulsive_bound_kg"] = primary.impulsive_bound;
+      j["iterations"] = primary.iterations;
+      j["solve_time_s"] = primary.solve_time_s;
+      if (other) {
+        j["cross_check"] = {{"solver", other->solver},
+                            {"status", dynamics::toString(other->status)},
+                            {"propellant_kg", other->propellant},
+                            {"solve_time_s", other->solve_time_s},
+                            {"difference_percent", percent(other->propellant, primary.propellant)}};
+      }
+      if (closed) {
+        j["closed_form"] = {
+            {"propellant_kg", closed->propellant},
+            {"flight_time_s", closed->flight_time},
+            {"burn_time_s", closed->burn_time},
+            {"difference_percent", percent(primary.propellant, closed->propellant)}};
+      }
+      if (replay) {
+        j["validation"] = {{"ok", replay->ok},
+                           {"landing_error_m", replay->landing_error},
+                           {"propellant_kg", replay->propellant},
+                           {"touchdown_speed_m_s", replay->touchdown_speed},
+                           {"max_pointing_error_deg", replay->max_pointing_error_deg}};
+      }
+      printJson(j);
+    } else {
+      std::cout << "Hop on " << s.body.name << ": rise " << formatNumber(o->rise, 4)
+                << " m, across " << formatNumber(o->across, 4) << " m, robot "
+                << formatNumber(req.takeoffMass(), 4) << " kg, "
+                << formatNumber(s.robot.thruster.thrust_max, 4) << " N, "
+                << formatNumber(s.robot.thruster.isp, 4) << " s\n";
+      if (!ok) {
+        std::cout << "  no hop: " << primary.reason << "\n";
+      } else {
+        Table t({"", "propellant [g]", "flight [s]", "burn [s]", "solve [ms]", "note"});
+        auto row = [&](const std::string& name, double prop, double flight, double burn,
+                       double solve, const std::string& note) {
+          t.add({name, formatNumber(prop * 1000.0, 5), formatNumber(flight, 4),
+                 formatNumber(burn, 4), solve >= 0 ? formatNumber(solve * 1000.0, 3) : "-", note});
+        };
+        row(primary.solver, primary.propellant, primary.flight_time, primary.burn_time,
+            primary.solve_time_s, std::to_string(primary.iterations) + " iterations");
+        if (other) {
+          row(other->solver, other->propellant, other->flight_time, other->burn_time,
+              other->solve_time_s,
+              "cross-check, " + formatNumber(percent(other->propellant, primary.propellant), 2) +
+                  " %");
+        }
+        if (closed) {
+          row("closed form", closed->propellant, closed->flight_time, closed->burn_time, -1,
+              "burn-coast, optimiser " +
+                  formatNumber(percent(primary.propellant, closed->propellant), 2) + " % off");
+        }
+        row("impulsive bound", primary.impulsive_bound, 0, 0, -1, "lower bound");
+        if (replay) {
+          row("6-DOF replay", replay->propellant, primary.flight_time, primary.burn_time, -1,
+              "lands " + formatNumber(replay->landing_error * 1000.0, 3) +
+                  " mm off, pointing error <= " + formatNumber(replay->max_pointing_error_deg, 3) +
+                  " deg");
+        }
+        t.print(std::cout);
+      }
+      if (!o->trajectory.empty() && replay) std::cerr << "wrote " << o->trajectory << "\n";
+    }
+    return ok ? int{kExitOk} : int{kExitInfeasible};
+  };
+}
+
+}  // namespace cliffhop::app
