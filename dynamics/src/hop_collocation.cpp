@@ -12,6 +12,10 @@ namespace {
 constexpr double kInf = 1e20;  // Ipopt's infinity
 constexpr double kAngleMax = 0.5 * kPi;
 constexpr double kOutMax = 1.2;  // largest out-of-wall tilt of the thrust [rad]
+// The flat-wall bound y >= r is loosened by 1 mm: a straight-up optimum runs along the wall,
+// exactly on the bound with a zero multiplier, and that degenerate complementarity doubles
+// Ipopt's iterations. 1 mm is below any resolution of the terrain.
+constexpr double kWallAllowance = 1e-3;  // [m]
 
 // Sinks for the two passes over the derivative entries: one records positions, one values.
 struct StructureSink {
@@ -159,7 +163,7 @@ void HopCollocation::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::Vec
     xu(s + 6) = 1.0;
     if (!req_.terrain) {
       // Flat wall y = 0: the sphere's centre stays at least its radius (plus margin) out.
-      const double y_min = (clearanceRequired(j) - req_.start_W.y()) / L_;
+      const double y_min = (clearanceRequired(j) - kWallAllowance - req_.start_W.y()) / L_;
       xl(s + 1) = y_min;  // the fixed ends below override this
     }
   }

@@ -224,6 +224,32 @@ NlpResult solveWithIpopt(const Nlp& nlp, const IpoptSettings& settings) {
   }
 
   NlpResult& r = tnlp->result();
+  for (const auto& [name, value] : settings.options) {
+    auto reg = app->RegOptions()->GetOption(name);
+    bool set = false;
+    if (Ipopt::IsValid(reg)) {
+      try {
+        switch (reg->Type()) {
+          case Ipopt::OT_Number:
+            set = o.SetNumericValue(name, std::stod(value));
+            break;
+          case Ipopt::OT_Integer:
+            set = o.SetIntegerValue(name, std::stoi(value));
+            break;
+          default:
+            set = o.SetStringValue(name, value);
+            break;
+        }
+      } catch (const std::exception&) {
+        set = false;
+      }
+    }
+    if (!set) {
+      r.status = NlpStatus::kFailed;
+      r.message = "Ipopt option '" + name + "' = '" + value + "' is unknown or invalid";
+      return r;
+    }
+  }
   // Initialise from an empty stream, so that a stray ipopt.opt in the working directory is
   // never read.
   std::istringstream no_options;

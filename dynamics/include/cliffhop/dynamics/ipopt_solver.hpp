@@ -3,6 +3,10 @@
 /// Ipopt as a back end for any Nlp. Ipopt 3.11 with MUMPS is not thread-safe: every solve in
 /// the process is serialised by one mutex. Ipopt's headers stay out of this one.
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "cliffhop/dynamics/nlp.hpp"
 
 namespace cliffhop::dynamics {
@@ -17,6 +21,9 @@ struct IpoptSettings {
   bool warm_start{false};    ///< start from a good guess: small initial barrier
   double mu_init{0.1};       ///< initial barrier parameter (used when warm_start)
   int print_level{0};        ///< 0 silent ... 12 verbose
+  /// Further Ipopt options by name, e.g. {"mu_strategy", "adaptive"}; the value is converted to
+  /// the option's registered type. An unknown name or a bad value fails the solve with a message.
+  std::vector<std::pair<std::string, std::string>> options{};
 };
 
 /// Solve \p nlp with Ipopt. Never throws for a failed solve: the status says how it ended.
