@@ -22,4 +22,7 @@ Runner addHopCommand(CLI::App& app);
 /// `cliffhop reach`: how high one hop on a given propellant climbs (Fig. 4).
 Runner addReachCommand(CLI::App& app);
 
+/// `cliffhop budget`: how far and how long a fixed gait climbs on its propellant.
+Runner addBudgetCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(addMonteCarloCommand(app));
   add(addHopCommand(app));
   add(addReachCommand(app));
+  add(addBudgetCommand(app));
 
   try {
     app.parse(argc, argv);
