@@ -52,6 +52,7 @@ Runner addHopCommand(CLI::App& app) {
     double clearance{0.0};
     std::optional<double> touchdown_speed;
     bool no_cross_check{false};
+    bool ground{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -62,7 +63,7 @@ Runner addHopCommand(CLI::App& app) {
       "hop can meet the request.");
   addCommonOptions(*sub, o->common);
   addRobotOverrides(*sub, o->robot);
-  sub->add_option("--rise", o->rise, "height of the target above the start [m]")->required();
+  sub->add_option("--rise", o->rise, "height of the target above the start [m]");
   sub->add_option("--across", o->across, "distance of the target along the wall [m]");
   sub->add_option("--solver", o->solver,
                   "primary optimiser: ipopt (collocation) or nlopt (shooting)")
@@ -72,6 +73,9 @@ Runner addHopCommand(CLI::App& app) {
   sub->add_option("--touchdown-speed", o->touchdown_speed,
                   "fastest arrival allowed [m/s] (default: the spines' touchdown_speed_max)");
   sub->add_flag("--no-cross-check", o->no_cross_check, "skip the second optimiser");
+  sub->add_flag("--ground", o->ground,
+                "hop along level ground (the plane z = 0, as in the paper's Fig. 3 top) instead "
+                "of up a wall: --across is the distance, --rise a change of height");
   sub->add_option("--trajectory", o->trajectory,
                   "write the replayed 6-DOF trajectory as CSV (t, position, velocity, mass, "
                   "thrust, attitude quaternion, wheel speeds)");
@@ -86,8 +90,18 @@ Runner addHopCommand(CLI::App& app) {
     dynamics::HopRequest req;
     req.robot = s.robot;
     req.gravity = dynamics::GravityField::of(s.body);
-    req.start_W = Eigen::Vector3d(0.0, s.robot.radius(), 0.0);
-    req.target_W = Eigen::Vector3d(o->across, s.robot.radius(), o->rise);
+    const double r = s.robot.radius();
+    if (o->ground) {
+      req.start_W = Eigen::Vector3d(0.0, 0.0, r);
+      req.target_W = Eigen::Vector3d(o->across, 0.0, r + o->rise);
+      req.terrain = dynamics::ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+        if (grad) *grad = Eigen::Vector3d::UnitZ();
+        return p.z();
+      }};
+    } else {
+      req.start_W = Eigen::Vector3d(0.0, r, 0.0);
+      req.target_W = Eigen::Vector3d(o->across, r, o->rise);
+    }
     req.limits.clearance_margin = o->clearance;
     req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
     if (o->touchdown_speed) {
@@ -121,6 +135,7 @@ Runner addHopCommand(CLI::App& app) {
       j["body"] = s.body.name;
       j["rise_m"] = o->rise;
       j["across_m"] = o->across;
+      j["surface"] = o->ground ? "ground" : "wall";
       j["status"] = dynamics::toString(primary.status);
       if (!ok) j["reason"] = primary.reason;
       j["solver"] = primary.solver;
@@ -154,10 +169,10 @@ Runner addHopCommand(CLI::App& app) {
       }
       printJson(j);
     } else {
-      std::cout << "Hop on " << s.body.name << ": rise " << formatNumber(o->rise, 4)
-                << " m, across " << formatNumber(o->across, 4) << " m, robot "
-                << formatNumber(req.takeoffMass(), 4) << " kg, "
-                << formatNumber(s.robot.thruster.thrust_max, 4) << " N, "
+      std::cout << "Hop " << (o->ground ? "along the ground" : "up a wall") << " on " << s.body.name
+                << ": rise " << formatNumber(o->rise, 4) << " m, across "
+                << formatNumber(o->across, 4) << " m, robot " << formatNumber(req.takeoffMass(), 4)
+                << " kg, " << formatNumber(s.robot.thruster.thrust_max, 4) << " N, "
                 << formatNumber(s.robot.thruster.isp, 4) << " s\n";
       if (!ok) {
         std::cout << "  no hop: " << primary.reason << "\n";

@@ -88,6 +88,7 @@ HopCollocation::HopCollocation(const HopRequest& request, const HopMesh& mesh) :
   kappa_ = g_ * tau_ / (req_.robot.thruster.isp * kStandardGravity);
   sigma_max_ = req_.robot.thruster.thrust_max / F_;
   rate_max_ = (req_.robot.wheels.momentum_max / req_.robot.inertia) * tau_;
+  accel_max_ = (req_.robot.wheels.torque_max / req_.robot.inertia) * tau_ * tau_;
   mass_min_ = std::min(1.0, req_.robot.dryMass() / M_);
   delta_hat_ = delta / L_;
   full_thrust_ = mesh.full_thrust;
@@ -129,6 +130,20 @@ void HopCollocation::layout(const HopMesh& mesh) {
   row_slew_ = row;
   for (const Phase& p : phases_) {
     if (p.powered) row += 4 * p.intervals;
+  }
+  // Turning the thrust between two burns happens during the coast between them.
+  row_gap_ = row;
+  n_gaps_ = 0;
+  for (std::size_t i = 0; i + 2 < phases_.size(); ++i) {
+    if (phases_[i].powered && !phases_[i + 1].powered && phases_[i + 2].powered) ++n_gaps_;
+  }
+  row += 4 * n_gaps_;
+  // Angular acceleration of the steering, which the wheel torque bounds: second differences of
+  // the angles inside a burn, and the first interval of the first burn (the body leaves the
+  // wall at rest).
+  row_accel_ = row;
+  for (const Phase& p : phases_) {
+    if (p.powered) row += 4 * p.intervals;  // (N - 1) second differences + 1 first, x 2 angles x 2
   }
   row_time_ = row++;
   row_speed_ = row++;
@@ -202,6 +217,14 @@ void HopCollocation::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::Vec
         ++row;
       }
     }
+  }
+  for (int k = 0; k < 4 * n_gaps_; ++k) {
+    gl(row_gap_ + k) = -kInf;
+    gu(row_gap_ + k) = 0.0;
+  }
+  for (int k = row_accel_; k < row_time_; ++k) {
+    gl(k) = -kInf;
+    gu(k) = 0.0;
   }
   gl(row_time_) = req_.limits.flight_time_min / tau_;
   gu(row_time_) = req_.limits.flight_time_max / tau_;
@@ -343,6 +366,34 @@ void HopCollocation::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) c
       }
     }
   }
+  row = row_gap_;
+  for (std::size_t i = 0; i + 2 < phases_.size(); ++i) {
+    const Phase &a = phases_[i], &c = phases_[i + 1], &b = phases_[i + 2];
+    if (!(a.powered && !c.powered && b.powered)) continue;
+    for (int k = 1; k <= 2; ++k) {
+      const double d = x(controlVar(b, 0) + k) - x(controlVar(a, a.intervals) + k);
+      g(row++) = d - rate_max_ * x(c.duration);
+      g(row++) = -d - rate_max_ * x(c.duration);
+    }
+  }
+  row = row_accel_;
+  for (const Phase& p : phases_) {
+    if (!p.powered) continue;
+    const double t = x(p.duration);
+    const double h2 = accel_max_ * t * t / (p.intervals * p.intervals);
+    for (int k = 0; k < p.intervals; ++k) {
+      for (int i = 1; i <= 2; ++i) {
+        // k = 0: from rest over the first interval, |a1 - a0| <= accel h^2 / 2;
+        // k >= 1: |a(k+1) - 2 a(k) + a(k-1)| <= accel h^2.
+        const double d = k == 0 ? x(controlVar(p, 1) + i) - x(controlVar(p, 0) + i)
+                                : x(controlVar(p, k + 1) + i) - 2.0 * x(controlVar(p, k) + i) +
+                                      x(controlVar(p, k - 1) + i);
+        const double lim = k == 0 ? 0.5 * h2 : h2;
+        g(row++) = d - lim;
+        g(row++) = -d - lim;
+      }
+    }
+  }
   double total = 0.0;
   for (const Phase& p : phases_) total += x(p.duration);
   g(row_time_) = total;
@@ -400,6 +451,42 @@ void HopCollocation::emitJacobian(const Eigen::VectorXd* xp, E& out) const {
           out.add(row, controlVar(p, k + 1) + i, sign);
           out.add(row, controlVar(p, k) + i, -sign);
           out.add(row, p.duration, -c);
+          ++row;
+        }
+      }
+    }
+  }
+  row = row_gap_;
+  for (std::size_t i = 0; i + 2 < phases_.size(); ++i) {
+    const Phase &a = phases_[i], &c = phases_[i + 1], &b = phases_[i + 2];
+    if (!(a.powered && !c.powered && b.powered)) continue;
+    for (int k = 1; k <= 2; ++k) {
+      for (const double sign : {1.0, -1.0}) {
+        out.add(row, controlVar(b, 0) + k, sign);
+        out.add(row, controlVar(a, a.intervals) + k, -sign);
+        out.add(row, c.duration, -rate_max_);
+        ++row;
+      }
+    }
+  }
+  row = row_accel_;
+  for (const Phase& p : phases_) {
+    if (!p.powered) continue;
+    const double t = x(p.duration);
+    const double dh2 = 2.0 * accel_max_ * t / (p.intervals * p.intervals);
+    for (int k = 0; k < p.intervals; ++k) {
+      for (int i = 1; i <= 2; ++i) {
+        const double dlim = k == 0 ? 0.5 * dh2 : dh2;
+        for (const double sign : {1.0, -1.0}) {
+          if (k == 0) {
+            out.add(row, controlVar(p, 1) + i, sign);
+            out.add(row, controlVar(p, 0) + i, -sign);
+          } else {
+            out.add(row, controlVar(p, k + 1) + i, sign);
+            out.add(row, controlVar(p, k) + i, -2.0 * sign);
+            out.add(row, controlVar(p, k - 1) + i, sign);
+          }
+          out.add(row, p.duration, -dlim);
           ++row;
         }
       }
@@ -467,6 +554,16 @@ void HopCollocation::emitHessian(const Eigen::VectorXd* xp, double /*obj_factor*
       }
       row += 7;
     }
+  }
+  row = row_accel_;
+  for (const Phase& p : phases_) {
+    if (!p.powered) continue;
+    const double c = 2.0 * accel_max_ / (p.intervals * p.intervals);
+    double sum = 0.0;
+    for (int k = 0; k < p.intervals; ++k) {
+      for (int i = 0; i < 4; ++i) sum += (k == 0 ? 0.5 : 1.0) * lambda(row++);
+    }
+    out.add(p.duration, p.duration, -c * sum);
   }
   const int f = stateVar(n_nodes_ - 1);
   double wv[3] = {2.0 * lambda(row_speed_), 2.0 * lambda(row_speed_), 2.0 * lambda(row_speed_)};

@@ -2,15 +2,26 @@
 
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/format.hpp"
 
 namespace cliffhop::dynamics {
 
 double impulsiveBound(const HopRequest& r) {
-  const double dphi = r.gravity.potential(r.target_W) - r.gravity.potential(r.start_W);
-  if (dphi <= 0.0) return 0.0;
-  const double dv = std::sqrt(2.0 * dphi);
+  double dv = 0.0;
+  if (r.gravity.isUniform()) {
+    // The slowest ballistic arc through a point h up and d across: v^2 = g (h + sqrt(h^2 + d^2))
+    // (straight up it is sqrt(2 g h)).
+    const Eigen::Vector3d d = r.target_W - r.start_W;
+    const double h = d.z(), across = std::hypot(d.x(), d.y());
+    dv = std::sqrt(r.gravity.surfaceGravity() * (h + std::hypot(h, across)));
+  } else {
+    // Energy alone: a kick of sqrt(2 dPhi) at least.
+    const double dphi = r.gravity.potential(r.target_W) - r.gravity.potential(r.start_W);
+    dv = dphi > 0.0 ? std::sqrt(2.0 * dphi) : 0.0;
+  }
   return r.takeoffMass() * (1.0 - std::exp(-dv / (r.robot.thruster.isp * kStandardGravity)));
 }
 
@@ -58,8 +69,25 @@ HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& op
     return sol;
   }
   HopCollocation nlp(request, options.mesh);
-  IpoptSettings settings = options.ipopt;
-  const NlpResult r = solveWithIpopt(nlp, settings);
+  NlpResult r = solveWithIpopt(nlp, options.ipopt);
+  // A hop that cannot arrive slowly enough on a coast alone gets a braking burn.
+  if ((r.status == NlpStatus::kInfeasible || r.status == NlpStatus::kFailed ||
+       r.status == NlpStatus::kIterationLimit) &&
+      options.mesh.brake_intervals == 0) {
+    HopMesh braking = options.mesh;
+    braking.brake_intervals = 3;
+    HopCollocation retry(request, braking);
+    const NlpResult r2 = solveWithIpopt(retry, options.ipopt);
+    if (r2.status == NlpStatus::kSolved || r2.status == NlpStatus::kSolvedAcceptable) {
+      HopSolution decoded = retry.decode(r2.x);
+      decoded.solver = sol.solver;
+      decoded.impulsive_bound = sol.impulsive_bound;
+      decoded.iterations = r.iterations + r2.iterations;
+      decoded.solve_time_s = r.solve_time_s + r2.solve_time_s;
+      decoded.status = HopStatus::kOptimal;
+      return decoded;
+    }
+  }
   HopSolution decoded = nlp.decode(r.x);
   decoded.solver = sol.solver;
   decoded.impulsive_bound = sol.impulsive_bound;

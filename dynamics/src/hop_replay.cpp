@@ -68,6 +68,20 @@ HopReplay replayHop(const HopSolution& solution, const HopRequest& request,
     }
   };
 
+  // While the engine is off the body turns to where the next burn will point (a braking burn
+  // after a coast needs its direction on arrival, not the last burn's).
+  std::vector<Eigen::Vector3d> upcoming(solution.nodes.size(), axis0);
+  {
+    Eigen::Vector3d next = solution.nodes.back().thrust_W.norm() > 1e-9
+                               ? Eigen::Vector3d(solution.nodes.back().thrust_W.normalized())
+                               : Eigen::Vector3d::Zero();
+    for (std::size_t k = solution.nodes.size(); k-- > 0;) {
+      const Eigen::Vector3d& T = solution.nodes[k].thrust_W;
+      if (T.norm() > 1e-9) next = T.normalized();
+      upcoming[k] = next;
+    }
+  }
+
   Dopri5<Vec> dopri(options.integrator);
   record(0.0, x);
   for (std::size_t k = 0; k + 1 < solution.nodes.size(); ++k) {
@@ -80,6 +94,9 @@ HopReplay replayHop(const HopSolution& solution, const HopRequest& request,
       const double u = std::clamp((t - ta) / (tb - ta), 0.0, 1.0);
       return Eigen::Vector3d((1 - u) * na.thrust_W + u * nb.thrust_W);
     };
+    if (na.thrust_W.norm() <= 1e-9 && nb.thrust_W.norm() <= 1e-9 && upcoming[k + 1].norm() > 0.0) {
+      last_axis = upcoming[k + 1];
+    }
     auto rhs = [&](double t, const Vec& xv, Vec& dx) {
       model.derivative(xv, commandFrom(thrust_in, t, 1e-4 * (tb - ta), RobotState::unpack(xv)), dx);
     };

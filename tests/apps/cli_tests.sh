@@ -111,8 +111,6 @@ check "montecarlo failing too many" run 2 montecarlo --robots 2 --failing 2
 check "montecarlo failing message" has "'--failing' must be less than the number of robots" "$tmp/err"
 check "montecarlo zero trials" run 2 montecarlo --trials 0
 check "montecarlo trials message" has "'--trials'" "$tmp/err"
-check "montecarlo tethered not built" run 2 montecarlo --model tethered
-check "montecarlo tethered message" has "model 'tethered' needs the tether statics, not built yet" "$tmp/err"
 check "montecarlo unknown model" run 2 montecarlo --model sharde
 check "montecarlo unknown model message" has "got 'sharde'" "$tmp/err"
 check "montecarlo unknown body" run 2 montecarlo --body pluto
@@ -142,6 +140,8 @@ PY
 check "hop trajectory csv" run 0 hop --rise 1.0 --across 0.5 --trajectory "$tmp/traj.csv"
 check "trajectory header" has "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,thrust_x_n" "$tmp/traj.csv"
 check "trajectory has quaternion and wheels" has "qw,qx,qy,qz,wheel_x_rad_s" "$tmp/traj.csv"
+check "hop along the ground (Fig. 3 top)" run 0 hop --ground --across 2 --touchdown-speed 3 --json
+check "ground hop agrees and lands" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['surface']=='ground' and abs(d['cross_check']['difference_percent'])<0.5 and d['validation']['landing_error_m']<0.01 and d['propellant_kg']>d['impulsive_bound_kg'], d"
 check "hop with nlopt primary" run 0 hop --rise 1.27 --solver nlopt --json
 check "nlopt primary named" has '"solver": "nlopt-slsqp"' "$tmp/out"
 check "hop weak thruster exits 3" run 3 hop --rise 1.0 --thrust-max 10 --json
@@ -168,6 +168,142 @@ PY
 check "reach phobos escape" run 0 reach --body phobos --propellant-kg 0.05 --json
 check "escape flagged" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['escapes'] and d['rise_m'] is None"
 check "reach too much propellant exits 2" run 2 reach --propellant-kg 5
+
+# cliffhop budget: the paper's 254 m in 1200 s, then the mass-aware count.
+check "budget json" run 0 budget --json
+check "budget is the paper's" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['climb_m']==254.0 and abs(d['time_s']-1200)<1 and d['hops_per_robot']==200, d; assert d['mass_aware']['climb_m']>d['climb_m']"
+check "budget two at once" run 0 budget --hop-at-once 2 --json
+check "budget two at once halves time" python3 -c "import json; d=json.load(open('$tmp/out')); assert abs(d['time_s']-600)<1, d['time_s']"
+check "budget all hopping exits 2" run 2 budget --hop-at-once 4
+check "budget all hopping named" has "'--hop-at-once' must be in [1, 3]" "$tmp/err"
+check "budget weak throttle exits 3" run 3 budget --throttle 0.5
+check "budget bad accounting exits 2" run 2 budget --accounting optimistic
+
+# cliffhop montecarlo --model tethered|dynamic: per-anchor loads from the tether statics and
+# the dynamic catch, with the cascade.
+check "montecarlo tethered" run 0 montecarlo --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json
+check "montecarlo tethered answer" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["model"] == "tethered" and d["grip"] == "isotropic", d["model"]
+crit = {(c["robots"], c["failing"]): c["spines"] for c in d["critical_spines"]}
+assert crit[(2, 1)] == 14, crit  # two robots: one anchor holds 2 m g, as in the shared model
+assert crit[(4, 1)] > 9 and crit[(3, 2)] >= 22, crit  # unequal loads need more than shared
+PY
+cp "$tmp/out" "$tmp/tethered.json"
+check "montecarlo tethered on 1 thread" run 0 montecarlo --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json --threads 1
+check "montecarlo tethered thread count does not change the answer" cmp -s "$tmp/tethered.json" "$tmp/out"
+check "montecarlo dynamic" run 0 montecarlo --model dynamic --robots 2,4 --spines 10,40,80,120 --trials 2000 --json
+check "montecarlo dynamic needs more spines" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["model"] == "dynamic"
+p = {(r["robots"], r["spines"]): r["p_fail"] for r in d["rows"]}
+# Two robots: 101 N of snatch on robot 2 when robot 1 falls, 53 N the other way round.
+assert p[(2, 10)] == 1.0 and p[(2, 40)] == 0.5 and p[(2, 80)] == 0.0, p
+assert p[(4, 10)] == 1.0 and p[(4, 120)] == 0.0, p
+PY
+check "montecarlo hooks" run 0 montecarlo --model tethered --grip hooks --robots 4 --spines 40 --trials 1000 --json
+check "montecarlo hooks let go of the X" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['rows'][0]['p_fail'] > 0.2 and d['grip'] == 'hooks', d['rows']"
+check "montecarlo isotropic" run 0 montecarlo --model tethered --robots 4 --spines 40 --trials 1000 --json
+check "montecarlo isotropic holds the X" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['rows'][0]['p_fail'] == 0.0, d['rows']"
+check "montecarlo bad grip exits 2" run 2 montecarlo --model tethered --grip velcro
+check "montecarlo bad grip named" has "'--grip' must be isotropic or hooks, got 'velcro'" "$tmp/err"
+cat >"$tmp/ring.yaml" <<'YAML'
+tethers:
+  topology: ring
+YAML
+check "montecarlo over-stretched ring exits 2" run 2 montecarlo --model tethered --scenario "$tmp/ring.yaml" --robots 6 --trials 100
+check "montecarlo over-stretched ring named" has "'--robots' the scenario has no tether network of 6 robots" "$tmp/err"
+
+# Terrain: generate, import, info; bad octrees, clouds and sizes exit 2 and write nothing.
+check "help lists terrain" run 0 --help
+check "help names terrain" has "terrain" "$tmp/out"
+check "terrain needs a subcommand" run 2 terrain
+check "terrain generate help" run 0 terrain generate --help
+check "terrain generate help explains --resolution" has "--resolution" "$tmp/out"
+check "terrain generate small" run 0 terrain generate --out "$tmp/c.bt" --width 6 --height 12 --rating-spines 24 --seed 3 --json
+cp "$tmp/out" "$tmp/gen.json"
+check "terrain generate wrote octree and sites" test -s "$tmp/c.bt" -a -s "$tmp/c.sites"
+check "terrain generate json" python3 -c "
+import json
+d = json.load(open('$tmp/gen.json'))
+assert d['resolution_m'] == 0.1 and d['grip_sites'] > 300 and 0 < d['usable_grip_sites'] <= d['grip_sites']
+assert [round(v, 6) for v in d['bounds_m']['min']][0::2] == [0, 0] and round(d['bounds_m']['max'][2], 6) == 12
+assert len(d['region_classes']) == 4 and d['region_classes'][3]['name'] == 'slab'
+"
+check "terrain octree is an OctoMap file" has "# Octomap OcTree binary file" "$tmp/c.bt"
+check "terrain info" run 0 terrain info "$tmp/c.bt"
+check "terrain info table" has "usable grip sites" "$tmp/out"
+check "terrain info json" run 0 terrain info "$tmp/c.bt" --json
+check "terrain info json keys" python3 -c "
+import json
+d = json.load(open('$tmp/out'))
+for k in ['bounds_m', 'resolution_m', 'occupied_voxels', 'grip_sites', 'usable_grip_sites', 'memory_bytes', 'holding_force_n']:
+    assert k in d, k
+assert set(d['bounds_m']) == {'min', 'max'} and len(d['bounds_m']['min']) == 3
+g = json.load(open('$tmp/gen.json'))
+assert d['grip_sites'] == g['grip_sites'] and d['occupied_voxels'] == g['occupied_voxels']
+assert d['holding_force_n']['mean'] > 0 and d['memory_bytes'] > 0
+"
+check "terrain same seed same file" run 0 terrain generate --out "$tmp/c2.bt" --width 6 --height 12 --rating-spines 24 --seed 3
+check "terrain generation is deterministic" cmp -s "$tmp/c.bt" "$tmp/c2.bt"
+check "terrain generate .ot" run 0 terrain generate --out "$tmp/c.ot" --width 4 --height 6 --rating-spines 8
+check "terrain info .ot" run 0 terrain info "$tmp/c.ot" --json
+check "terrain info real scan" run 0 terrain info "$src/../shared/data/octomap-fr079-corridor.bt" --json
+check "terrain real scan resolution" has '"resolution_m": 0.08' "$tmp/out"
+{ echo "# a wall"; for i in $(seq 0 59); do for k in $(seq 0 79); do echo "0.$((i % 10))$i $(( (i * k) % 7 ))e-3 $k.$((i % 10))"; done; done; } >"$tmp/wall.xyz"
+check "terrain import xyz" run 0 terrain import "$tmp/wall.xyz" --out "$tmp/w.bt" --resolution 0.2 --json
+check "terrain import json" python3 -c "import json; d = json.load(open('$tmp/out')); assert d['resolution_m'] == 0.2 and d['grip_sites'] > 0, d"
+python3 -c "
+import struct
+n = 400
+with open('$tmp/wall.ply', 'wb') as f:
+    f.write(b'ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\nend_header\n' % n)
+    for i in range(n):
+        f.write(struct.pack('<fff', (i % 20) * 0.1, 0.0, (i // 20) * 0.1))
+with open('$tmp/short.ply', 'wb') as f:
+    f.write(b'ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\nend_header\n' % n)
+    f.write(struct.pack('<fff', 1, 2, 3) * 10)
+"
+check "terrain import binary ply" run 0 terrain import "$tmp/wall.ply" --out "$tmp/p.bt"
+# Bad input: exit 2, a clear message, no file.
+check "terrain zero resolution exits 2" run 2 terrain generate --out "$tmp/bad.bt" --resolution 0
+check "terrain zero resolution message" has "'--resolution' must be in (0, 10] m, got 0" "$tmp/err"
+check "terrain negative width exits 2" run 2 terrain generate --out "$tmp/bad.bt" --width -5
+check "terrain negative width message" has "'--width' must be in [0.5, 10000] m, got -5" "$tmp/err"
+check "terrain too fine exits 2" run 2 terrain generate --out "$tmp/bad.bt" --resolution 0.001
+check "terrain too fine message" has "surface columns" "$tmp/err"
+check "terrain bad extension exits 2" run 2 terrain generate --out "$tmp/bad.png" --width 2 --height 2 --rating-spines 4
+check "terrain unwritable exits 2" run 2 terrain generate --out "$tmp/no/dir/bad.bt" --width 2 --height 2 --rating-spines 4
+check "terrain bad input wrote nothing" test ! -e "$tmp/bad.bt" -a ! -e "$tmp/bad.sites" -a ! -e "$tmp/bad.png"
+head -c 300 "$tmp/c.bt" >"$tmp/trunc.bt"
+check "terrain truncated bt exits 2" run 2 terrain info "$tmp/trunc.bt"
+check "terrain truncated bt message" has "trunc.bt: is truncated" "$tmp/err"
+head -c 2000 "$tmp/c.ot" >"$tmp/trunc.ot"
+check "terrain truncated ot exits 2" run 2 terrain info "$tmp/trunc.ot"
+check "terrain truncated ot message" has "is truncated" "$tmp/err"
+{ head -c 200 "$tmp/c.bt" | sed '/^data$/q'; head -c 3000 /dev/zero | tr '\0' '\377'; } >"$tmp/corrupt.bt"
+check "terrain corrupt bt exits 2" run 2 terrain info "$tmp/corrupt.bt"
+check "terrain corrupt bt message" has "corrupt" "$tmp/err"
+echo "not an octree" >"$tmp/text.bt"
+check "terrain non-octree exits 2" run 2 terrain info "$tmp/text.bt"
+check "terrain non-octree message" has "is not an OctoMap octree file" "$tmp/err"
+cp "$tmp/c.bt" "$tmp/badsites.bt"; head -c 1000 "$tmp/c.sites" >"$tmp/badsites.sites"
+check "terrain truncated sites exits 2" run 2 terrain info "$tmp/badsites.bt"
+check "terrain truncated sites message" has "badsites.sites: is truncated" "$tmp/err"
+check "terrain missing octree exits 2" run 2 terrain info "$tmp/none.bt"
+check "terrain truncated ply exits 2" run 2 terrain import "$tmp/short.ply" --out "$tmp/bad.bt"
+check "terrain truncated ply message" has "ends after 10 of 400 vertices" "$tmp/err"
+printf '# empty\n\n' >"$tmp/empty.xyz"
+check "terrain empty cloud exits 2" run 2 terrain import "$tmp/empty.xyz" --out "$tmp/bad.bt"
+check "terrain empty cloud message" has "contains no points" "$tmp/err"
+printf '1 2 3\n4 nan 6\n' >"$tmp/nan.xyz"
+check "terrain nan cloud exits 2" run 2 terrain import "$tmp/nan.xyz" --out "$tmp/bad.bt"
+check "terrain nan cloud message" has "nan.xyz:2: has a coordinate that is not finite" "$tmp/err"
+check "terrain import zero resolution exits 2" run 2 terrain import "$tmp/wall.xyz" --out "$tmp/bad.bt" --resolution 0
+check "terrain import zero resolution message" has "'--resolution'" "$tmp/err"
+check "terrain bad clouds wrote nothing" test ! -e "$tmp/bad.bt" -a ! -e "$tmp/bad.sites"
 
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -104,12 +104,15 @@ class HopCollocation final : public Nlp {
   int row_defects_{0}, row_slew_{0}, row_speed_{0}, row_approach_{-1}, row_time_{0},
       row_clearance_{-1};
   int n_clearance_{0};
+  int row_gap_{0}, n_gaps_{0};  // slew of the thrust across a coast between two burns
+  int row_accel_{0};            // angular acceleration of the steering (wheel torque)
 
   // Scales and nondimensional constants.
   double L_{1.0}, tau_{1.0}, M_{1.0}, g_{1.0}, V_{1.0}, F_{1.0};
   double kappa_{0.0};      // mass flow per unit nondimensional thrust
   double sigma_max_{0.0};  // T_max / (M g)
-  double rate_max_{0.0};   // slew rate limit, nondimensional
+  double rate_max_{0.0};   // slew rate limit (wheel momentum), nondimensional
+  double accel_max_{0.0};  // slew acceleration limit (wheel torque), nondimensional
   double mass_min_{0.0};   // dry mass / M
   bool full_thrust_{true};
   Eigen::Vector3d delta_hat_{Eigen::Vector3d::Zero()};  // (target - start) / L

@@ -17,16 +17,19 @@ struct HopOptimizerOptions {
   IpoptSettings ipopt{};
 };
 
-/// Propellant of the ideal impulsive hop from start to target [kg]: one kick of
-/// delta-v = sqrt(2 (Phi(target) - Phi(start))) in the request's gravity (0 for a hop down).
-/// No finite-thrust hop that arrives at or past its apex uses less.
+/// Propellant of the ideal impulsive hop from start to target [kg]: one kick of the slowest
+/// ballistic arc through the target, delta-v^2 = g (h + sqrt(h^2 + d^2)) for a rise h and a
+/// distance d across in uniform gravity (sqrt(2 g h) straight up), and of the energy,
+/// delta-v^2 = 2 (Phi(target) - Phi(start)), in inverse-square gravity. No finite-thrust hop
+/// uses less.
 [[nodiscard]] double impulsiveBound(const HopRequest& request);
 
 /// Checks that need no solve; an empty string when the request may be feasible, otherwise why
 /// it is not (and \p status is set to the reason's class).
 [[nodiscard]] std::string precheckHop(const HopRequest& request, HopStatus& status);
 
-/// Optimise one hop with Ipopt. Never throws for an infeasible hop: the status says so.
+/// Optimise one hop with Ipopt; a hop that cannot arrive slowly enough on a coast is tried
+/// again with a braking burn. Never throws for an infeasible hop: the status says so.
 [[nodiscard]] HopSolution optimizeHop(const HopRequest& request,
                                       const HopOptimizerOptions& options = {});
 
