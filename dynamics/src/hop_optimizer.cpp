@@ -25,7 +25,10 @@ double impulsiveBound(const HopRequest& r) {
   return r.takeoffMass() * (1.0 - std::exp(-dv / (r.robot.thruster.isp * kStandardGravity)));
 }
 
-std::string precheckHop(const HopRequest& r, HopStatus& status) {
+namespace {
+
+// Why the request cannot be met without solving anything; empty when it may be feasible.
+std::string whyInfeasible(const HopRequest& r, HopStatus& status) {
   const double m0 = r.takeoffMass();
   const double weight = m0 * r.gravity.surfaceGravity();
   const double twr = r.robot.thruster.thrust_max / weight;
@@ -58,16 +61,21 @@ std::string precheckHop(const HopRequest& r, HopStatus& status) {
   return {};
 }
 
-HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
+}  // namespace
+
+HopSolution precheckHop(const HopRequest& request, std::string solver) {
   HopSolution sol;
-  sol.solver = "ipopt";
+  sol.solver = std::move(solver);
   sol.impulsive_bound = impulsiveBound(request);
-  HopStatus pre = HopStatus::kOptimal;
-  if (std::string why = precheckHop(request, pre); !why.empty()) {
-    sol.status = pre;
-    sol.reason = why;
-    return sol;
-  }
+  HopStatus status = HopStatus::kOptimal;
+  sol.reason = whyInfeasible(request, status);
+  sol.status = sol.reason.empty() ? HopStatus::kNotConverged : status;
+  return sol;
+}
+
+HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
+  const HopSolution sol = precheckHop(request, "ipopt");
+  if (!sol.reason.empty()) return sol;
   HopCollocation nlp(request, options.mesh);
   NlpResult r = solveWithIpopt(nlp, options.ipopt);
   // A hop that cannot arrive slowly enough on a coast alone gets a braking burn.

@@ -217,15 +217,8 @@ void inequalityFn(unsigned m, double* result, unsigned, const double* z, double*
 }  // namespace
 
 HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions& options) {
-  HopSolution sol;
-  sol.solver = "nlopt-slsqp";
-  sol.impulsive_bound = impulsiveBound(request);
-  HopStatus pre = HopStatus::kOptimal;
-  if (std::string why = precheckHop(request, pre); !why.empty()) {
-    sol.status = pre;
-    sol.reason = why;
-    return sol;
-  }
+  HopSolution sol = precheckHop(request, "nlopt-slsqp");
+  if (!sol.reason.empty()) return sol;
   Shooting shooting(request, options);
 
   // Start from the collocation's closed-form guess: burn time, coast time, burn direction.

@@ -24,9 +24,10 @@ struct HopOptimizerOptions {
 /// uses less.
 [[nodiscard]] double impulsiveBound(const HopRequest& request);
 
-/// Checks that need no solve; an empty string when the request may be feasible, otherwise why
-/// it is not (and \p status is set to the reason's class).
-[[nodiscard]] std::string precheckHop(const HopRequest& request, HopStatus& status);
+/// The start of every optimiser's answer: a solution naming \p solver with the impulsive bound,
+/// and, when a check that needs no solve already rules the request out, its status and reason
+/// (a non-empty reason means: return this, do not solve).
+[[nodiscard]] HopSolution precheckHop(const HopRequest& request, std::string solver);
 
 /// Optimise one hop with Ipopt; a hop that cannot arrive slowly enough on a coast is tried
 /// again with a braking burn. Never throws for an infeasible hop: the status says so.
