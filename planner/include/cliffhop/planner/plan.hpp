@@ -1,0 +1,77 @@
+#pragma once
+/// \file plan.hpp
+/// A climb plan: the formation's starting stance and every hop, with its optimised thrust
+/// profile, and the totals. Written by `cliffhop plan` as JSON and read back by
+/// `cliffhop simulate`; the JSON carries the whole resolved scenario, so a plan file is all a
+/// simulation needs (with the terrain file it names).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "cliffhop/planner/scenario.hpp"
+
+namespace cliffhop::planner {
+
+/// One point of a hop's thrust profile (thrust is linear between points).
+struct ThrustPoint {
+  double t{0.0};                                      ///< time since take-off [s]
+  Eigen::Vector3d thrust_W{Eigen::Vector3d::Zero()};  ///< thrust vector [N]
+};
+
+/// One hop of the plan.
+struct PlannedHop {
+  int robot{1};        ///< robot number, 1..N
+  long from_site{-1};  ///< grip site index it leaves (-1: a point with no site)
+  long to_site{-1};    ///< grip site index it lands on
+  Eigen::Vector3d from_W{Eigen::Vector3d::Zero()};  ///< robot centre at take-off [m]
+  Eigen::Vector3d to_W{Eigen::Vector3d::Zero()};    ///< robot centre at touchdown [m]
+  double start_time{0.0};                           ///< since the start of the climb [s]
+  double duration{0.0};                             ///< flight time [s]
+  double propellant{0.0};                           ///< [kg]
+  double mass_before{0.0};                          ///< robot mass at take-off [kg]
+  /// Smallest ratio over the anchors of capacity to the load they would carry if this hop's
+  /// robot failed to grip and hung from the tethers (>= 1: the formation holds it).
+  double contingency_margin{0.0};
+  std::vector<ThrustPoint> thrust;  ///< the optimised profile
+};
+
+/// Totals of a plan.
+struct PlanTotals {
+  double height_climbed{0.0};           ///< rise of the formation's lowest robot [m]
+  double time{0.0};                     ///< end of the last hop [s]
+  std::vector<double> propellant_used;  ///< per robot [kg]
+  std::vector<double> propellant_left;  ///< per robot [kg]
+  double worst_contingency_margin{0.0};
+};
+
+/// A climb plan.
+struct Plan {
+  Scenario scenario{};
+  std::string terrain_file;              ///< octree the plan was made on; empty: a flat wall
+  std::string planner;                   ///< name of the planner that made it
+  std::string objective;                 ///< propellant, time, risk or a mixture
+  double goal_height{0.0};               ///< asked-for height of every robot's grip [m]
+  std::vector<Eigen::Vector3d> start_W;  ///< robot centres at the start [m]
+  std::vector<long> start_sites;         ///< their grip sites (-1 for none)
+  std::vector<PlannedHop> hops;
+  PlanTotals totals{};
+
+  /// Fill \ref totals from the hops.
+  void computeTotals();
+};
+
+/// The plan as JSON (schema "cliffhop_plan": 1).
+[[nodiscard]] nlohmann::ordered_json toJson(const Plan& plan);
+
+/// Read a plan; InputError naming \p source and the JSON path of a bad field.
+[[nodiscard]] Plan planFromJson(const nlohmann::json& j, const std::string& source);
+
+/// Read a plan file; InputError for a missing or unreadable file or a bad field.
+[[nodiscard]] Plan loadPlan(const std::filesystem::path& path);
+
+}  // namespace cliffhop::planner
