@@ -9,6 +9,7 @@
 
 #include "cliffhop/core/random.hpp"
 #include "cliffhop/planner/montecarlo.hpp"
+#include "cliffhop/planner/tether_load_model.hpp"
 
 namespace {
 
@@ -107,6 +108,32 @@ void BM_Figs12And13Sweep(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_Figs12And13Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The tether models on the paper's Mars scenario, one row of trials of 30 engaged spines in all,
+// one thread (target >= 1 M trials/s/core). Arg: robots N (k = 1, S = 30 / (N - 1)). The loads
+// (one statics solve or one catch per failing set, done before the trials) are included.
+void tetherModelTrials(benchmark::State& state, const char* name) {
+  const int robots = static_cast<int>(state.range(0));
+  const auto model = makeLoadModel(name, defaultScenario());
+  MonteCarloOptions o;
+  o.robots = {robots};
+  o.failing = {1};
+  o.spines = {30 / (robots - 1)};
+  o.trials = 4'000'000;
+  o.threads = 1;
+  std::int64_t trials = 0;
+  for (auto _ : state) {
+    auto r = runMonteCarlo(o, *model);
+    benchmark::DoNotOptimize(r);
+    trials += o.trials;
+  }
+  state.counters["trials/s/core"] =
+      benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
+}
+void BM_TetheredTrials30Spines(benchmark::State& state) { tetherModelTrials(state, "tethered"); }
+void BM_DynamicTrials30Spines(benchmark::State& state) { tetherModelTrials(state, "dynamic"); }
+BENCHMARK(BM_TetheredTrials30Spines)->Arg(2)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DynamicTrials30Spines)->Arg(2)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
 
 // The generators alone: 64-bit draws per second.
 void BM_Xoshiro256StarStar(benchmark::State& state) {

@@ -18,6 +18,7 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/body.hpp"
 #include "cliffhop/planner/montecarlo.hpp"
+#include "cliffhop/planner/tether_load_model.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
@@ -149,6 +150,7 @@ Runner addMonteCarloCommand(CLI::App& app) {
     std::uint64_t seed{1};
     int threads{0};
     std::string capacity{"uniform"};
+    std::string grip{"isotropic"};
     double capacity_sd{0.25};
     std::string csv;
   };
@@ -171,8 +173,9 @@ Runner addMonteCarloCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--trials", opts->trials, "trials per (N, k, S)")->capture_default_str();
   sub->add_option("--model", opts->model,
-                  "load model: shared (the paper: anchors share N m g); tethered and dynamic are "
-                  "not built yet")
+                  "load model: shared (the paper: anchors share N m g), tethered (each anchor's "
+                  "load from the tether statics, with the cascade) or dynamic (the peak loads of "
+                  "the tethers' catch)")
       ->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of the whole run")->capture_default_str();
   sub->add_option("--threads", opts->threads, "worker threads, 0 for all cores")
@@ -184,6 +187,12 @@ Runner addMonteCarloCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--capacity-sd", opts->capacity_sd,
                   "standard deviation of --capacity normal before truncation [N]")
+      ->capture_default_str();
+  sub->add_option("--grip", opts->grip,
+                  "tethered and dynamic: the directions a grip holds its shear in: isotropic "
+                  "(spines all round the sphere, any direction along the wall) or hooks (down the "
+                  "wall within the friction cone of microspines.friction's lower end); pull-off "
+                  "is microspines.pull_off_fraction of the shear")
       ->capture_default_str();
   sub->add_option("--csv", opts->csv, "also write every row to this CSV file (atomically)");
 
@@ -221,7 +230,15 @@ Runner addMonteCarloCommand(CLI::App& app) {
     std::unique_ptr<planner::LoadModel> model;
     planner::MonteCarloResult result;
     try {
-      model = planner::makeLoadModel(opts->model, scenario);
+      planner::TetherLoadOptions tether_options;
+      if (opts->grip == "hooks") {
+        tether_options.grip = planner::GripDirections::kHooks;
+      } else if (opts->grip != "isotropic") {
+        throw InputError("must be isotropic or hooks, got '" + opts->grip + "'", "grip");
+      }
+      model = opts->model == "tethered" || opts->model == "dynamic"
+                  ? planner::makeTetherLoadModel(opts->model, scenario, tether_options)
+                  : planner::makeLoadModel(opts->model, scenario);
       mc.validate();
       Progress progress;
       result = planner::runMonteCarlo(mc, *model, [&](double f) { progress(f); });
@@ -247,6 +264,7 @@ Runner addMonteCarloCommand(CLI::App& app) {
       j["model"] = result.model;
       j["seed"] = mc.seed;
       j["capacity_distribution"] = capacityJson(mc.capacity);
+      if (!model->pooled()) j["grip"] = opts->grip;
       j["body"] = scenario.body.name;
       j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
       j["robot_mass_kg"] = scenario.robot.mass;
@@ -276,8 +294,9 @@ Runner addMonteCarloCommand(CLI::App& app) {
     std::cout << "P(formation falls), model " << result.model << ", " << scenario.body.name
               << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
               << formatNumber(scenario.robot.mass) << " kg, spine capacity "
-              << mc.capacity.describe() << ", " << mc.trials << " trials a row, seed " << mc.seed
-              << "\n\n";
+              << mc.capacity.describe()
+              << (model->pooled() ? std::string() : ", grip " + opts->grip) << ", " << mc.trials
+              << " trials a row, seed " << mc.seed << "\n\n";
     Table t({"robots", "failing", "spines", "p_fail", "95% low", "95% high"});
     for (const auto& f : result.rows) {
       t.add({std::to_string(f.robots), std::to_string(f.failing), std::to_string(f.spines),

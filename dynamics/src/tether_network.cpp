@@ -30,12 +30,12 @@ TetherNetwork::TetherNetwork(const TetherParams& tethers,
                          [](const auto& e) { return e[0] == 0 || e[1] == 0; });
   for (const auto& e : edges_) {
     if (e[0] == 0 || e[1] == 0) continue;
-    const double d = (stance_[static_cast<std::size_t>(e[0] - 1)] -
-                      stance_[static_cast<std::size_t>(e[1] - 1)])
-                         .norm();
+    const double d =
+        (stance_[static_cast<std::size_t>(e[0] - 1)] - stance_[static_cast<std::size_t>(e[1] - 1)])
+            .norm();
     if (d > params_.max_length) {
-      throw InputError("put robots " + std::to_string(e[0]) + " and " + std::to_string(e[1]) +
-                           " " + formatNumber(d, 4) +
+      throw InputError("put robots " + std::to_string(e[0]) + " and " + std::to_string(e[1]) + " " +
+                           formatNumber(d, 4) +
                            " m apart, stretching their tether beyond max_length_m (" +
                            formatNumber(params_.max_length) + " m)",
                        "positions_m");
@@ -85,7 +85,8 @@ std::vector<Eigen::Vector3d> TetherNetwork::nodeForces(
   return out;
 }
 
-std::vector<std::size_t> TetherNetwork::overStretched(std::span<const Eigen::Vector3d> nodes) const {
+std::vector<std::size_t> TetherNetwork::overStretched(
+    std::span<const Eigen::Vector3d> nodes) const {
   std::vector<std::size_t> out;
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const auto a = static_cast<std::size_t>(edges_[e][0]);

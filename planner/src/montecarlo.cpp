@@ -16,6 +16,7 @@
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/core/random.hpp"
+#include "cliffhop/planner/tether_load_model.hpp"
 
 namespace cliffhop::planner {
 
@@ -286,16 +287,7 @@ std::unique_ptr<LoadModel> makeLoadModel(std::string_view name, const Scenario& 
   if (name == "shared") {
     return std::make_unique<SharedLoadModel>(scenario.robot.mass, scenario.body.surface_gravity);
   }
-  if (name == "tethered") {
-    throw InputError("model 'tethered' needs the tether statics, not built yet (available: shared)",
-                     "model");
-  }
-  if (name == "dynamic") {
-    throw InputError(
-        "model 'dynamic' needs the dynamic catch of the tethers, not built yet (available: "
-        "shared)",
-        "model");
-  }
+  if (name == "tethered" || name == "dynamic") return makeTetherLoadModel(name, scenario);
   throw InputError("must be one of shared, tethered, dynamic, got '" + std::string(name) + "'",
                    "model");
 }

@@ -386,7 +386,7 @@ TEST(MonteCarlo, BadOptionsNameTheOptionAndValue) {
   EXPECT_THROW(SharedLoadModel(3.0, -1.0), InputError);
 }
 
-TEST(LoadModels, KnownNamesAndTheOnesNotBuiltYet) {
+TEST(LoadModels, KnownNames) {
   const Scenario s = defaultScenario();
   EXPECT_EQ(knownLoadModelNames().size(), 3u);
   const auto shared = makeLoadModel("shared", s);
@@ -394,14 +394,13 @@ TEST(LoadModels, KnownNamesAndTheOnesNotBuiltYet) {
   EXPECT_TRUE(shared->pooled());
   ASSERT_EQ(shared->anchorLoads(4, 0b0001).size(), 1u);
   EXPECT_DOUBLE_EQ(shared->anchorLoads(4, 0b0001)[0], 4 * 3.0 * 3.71);
-  try {
-    (void)makeLoadModel("tethered", s);
-    ADD_FAILURE() << "tethered built";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "model");
-    EXPECT_THAT(e.what(), HasSubstr("model 'tethered' needs the tether statics, not built yet"));
-  }
-  EXPECT_THROW((void)makeLoadModel("dynamic", s), InputError);
+  const auto tethered = makeLoadModel("tethered", s);
+  EXPECT_EQ(tethered->name(), "tethered");
+  EXPECT_FALSE(tethered->pooled());
+  EXPECT_EQ(tethered->anchorLoads(4, 0b0001).size(), 3u);
+  const auto dynamic = makeLoadModel("dynamic", s);
+  EXPECT_EQ(dynamic->name(), "dynamic");
+  EXPECT_FALSE(dynamic->pooled());
   try {
     (void)makeLoadModel("sharde", s);
     ADD_FAILURE() << "unknown model built";

@@ -68,7 +68,7 @@ struct GripCapacity {
 
 /// Options of the equilibrium solve.
 struct StaticsOptions {
-  double force_tol{1e-9};  ///< converged when every free node's net force is below this [N]
+  double force_tol{1e-9};   ///< converged when every free node's net force is below this [N]
   int max_iterations{200};  ///< Newton / LM iterations (accepted or not) before giving up
 };
 
@@ -86,15 +86,15 @@ enum class StaticsStatus {
 /// The equilibrium of a formation with some robots anchored.
 struct StaticsSolution {
   StaticsStatus status{StaticsStatus::kNotConverged};
-  RobotMask anchored{0};                ///< robots that grip
-  std::vector<Eigen::Vector3d> nodes;   ///< node positions [m] (0 the hub, r + 1 robot r)
-  std::vector<double> tensions;         ///< tension of every tether [N] (network edge order)
+  RobotMask anchored{0};                     ///< robots that grip
+  std::vector<Eigen::Vector3d> nodes;        ///< node positions [m] (0 the hub, r + 1 robot r)
+  std::vector<double> tensions;              ///< tension of every tether [N] (network edge order)
   std::vector<Eigen::Vector3d> wall_forces;  ///< per robot: F_g + F_s it puts on the wall [N]
                                              ///< (zero for a robot that does not grip)
   std::vector<Eigen::Vector3d> contact_forces;  ///< per robot: F_c = -(F_g + F_s) [N]
-  double residual{0.0};                 ///< largest net force on a free node [N]
-  int iterations{0};                    ///< iterations used
-  std::vector<std::size_t> over_stretched;  ///< tethers beyond max_length (edge indices)
+  double residual{0.0};                         ///< largest net force on a free node [N]
+  int iterations{0};                            ///< iterations used
+  std::vector<std::size_t> over_stretched;      ///< tethers beyond max_length (edge indices)
 };
 
 /// The equilibrium of \p network with the robots in \p anchored fixed at their stance, every

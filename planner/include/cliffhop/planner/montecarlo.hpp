@@ -107,8 +107,9 @@ class FunctionLoadModel final : public LoadModel {
 /// Names of the load models cliffhop knows: shared, tethered, dynamic.
 [[nodiscard]] std::span<const std::string_view> knownLoadModelNames();
 
-/// The load model called \p name for \p scenario. Throws InputError (key "model") for an
-/// unknown name, and for a known one that is not built yet (tethered, dynamic).
+/// The load model called \p name for \p scenario: shared (\ref SharedLoadModel), tethered or
+/// dynamic (TetherLoadModel of tether_load_model.hpp, with its default options). Throws
+/// InputError (key "model") for an unknown name.
 [[nodiscard]] std::unique_ptr<LoadModel> makeLoadModel(std::string_view name,
                                                        const Scenario& scenario);
 

@@ -1,0 +1,134 @@
+#include "cliffhop/planner/tether_load_model.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "cliffhop/core/error.hpp"
+
+namespace cliffhop::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kW = 3.0 * 3.71;  // the paper's robot on Mars [N]
+
+TEST(TetherLoadModel, TwoRobotsHoldTwoWeightsLikeTheSharedModel) {
+  // The default grid of 2: robot 1 at (0,0,1.5) above robot 2 at the origin, the hub between
+  // them and both tethers slack (0.75 m < 1 m). Whichever fails hangs below the other.
+  const Scenario s = defaultScenario();
+  const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
+  EXPECT_EQ(m.name(), "tethered");
+  for (FailingSet f : {FailingSet{0b01}, FailingSet{0b10}}) {
+    const auto loads = m.anchorLoads(2, f);
+    ASSERT_EQ(loads.size(), 1u);
+    EXPECT_NEAR(loads[0], 2.0 * kW, 1e-9) << f;
+  }
+}
+
+TEST(TetherLoadModel, DynamicPeakOfTwoRobotsIsTheSnatchLoad) {
+  // A chain of two: robot 1, 1.5 m above robot 2, its tether already stretched s0 = 0.5 m,
+  // falls past robot 2 to L0 + x below it. Undamped, energy balance:
+  // k x^2 / 2 = k s0^2 / 2 + m g (1.5 + L0 + x).
+  Scenario s = defaultScenario();
+  s.tethers.topology = dynamics::TetherTopology::kChain;
+  s.tethers.damping = 0.0;
+  const TetherLoadModel m(TetherLoadModel::Kind::kDynamic, s);
+  EXPECT_EQ(m.name(), "dynamic");
+  const double k = s.tethers.stiffness;
+  const double c = 0.5 * k * 0.25 + kW * 2.5;
+  const double x = (kW + std::sqrt(kW * kW + 2.0 * k * c)) / k;
+  const auto loads = m.anchorLoads(2, 0b01);
+  ASSERT_EQ(loads.size(), 1u);
+  EXPECT_NEAR(loads[0], k * x + kW, 1e-5 * k * x);
+  const auto statics = TetherLoadModel(TetherLoadModel::Kind::kStatic, s).anchorLoads(2, 0b01);
+  EXPECT_NEAR(statics[0], 2.0 * kW, 1e-9);
+  EXPECT_GT(loads[0], 7.0 * statics[0]);
+}
+
+TEST(TetherLoadModel, MonteCarloOfTheStaticsHasTheSharedCriticalCountForTwoRobots) {
+  // Fixed spine capacities of 1.5 N: the anchor holds 2 m g = 22.26 N from S = 15 spines on.
+  const Scenario s = defaultScenario();
+  const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
+  MonteCarloOptions o;
+  o.robots = {2};
+  o.failing = {1};
+  o.spines = {14, 15};
+  o.trials = 1000;
+  o.threads = 1;
+  o.capacity = CapacityDistribution::fixed(1.5);
+  const MonteCarloResult r = runMonteCarlo(o, m);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].p_fail, 1.0);
+  EXPECT_EQ(r.rows[1].p_fail, 0.0);
+  EXPECT_EQ(r.model, "tethered");
+}
+
+TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
+  // The paper's four: robot 1 (top right) fails; the anchors' loads differ (the shared model
+  // would give each 4 m g / 3), and the total is at least the formation's weight.
+  const Scenario s = defaultScenario();
+  const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
+  const auto loads = m.anchorLoads(4, 0b0001);
+  ASSERT_EQ(loads.size(), 3u);
+  double total = 0.0;
+  for (double x : loads) total += x;
+  EXPECT_GE(total, 4.0 * kW - 1e-9);
+  EXPECT_GT(*std::max_element(loads.begin(), loads.end()), 4.0 * kW / 3.0);
+  // The dynamic peaks exceed the static loads.
+  const TetherLoadModel d(TetherLoadModel::Kind::kDynamic, s);
+  const auto peaks = d.anchorLoads(4, 0b0001);
+  ASSERT_EQ(peaks.size(), 3u);
+  for (std::size_t a = 0; a < 3; ++a) EXPECT_GE(peaks[a], loads[a] - 1e-6) << a;
+  EXPECT_GT(peaks[0] + peaks[1] + peaks[2], 1.2 * total);
+}
+
+TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
+  Scenario s = defaultScenario();
+  TetherLoadOptions o;
+  o.grip = GripDirections::kHooks;
+  const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s, o);
+  EXPECT_EQ(m.unitGrip().cone, s.microspines.friction.lo);
+  const auto loads = m.anchorLoads(4, 0b0001);
+  EXPECT_TRUE(std::any_of(loads.begin(), loads.end(), [](double x) { return std::isinf(x); }));
+  // Straight down, hooks and spheres agree.
+  const TetherLoadModel iso(TetherLoadModel::Kind::kStatic, s);
+  EXPECT_NEAR(m.anchorLoads(2, 0b01)[0], iso.anchorLoads(2, 0b01)[0], 1e-12);
+}
+
+TEST(TetherLoadModel, FormationsWithoutAValidNetworkAreInputErrors) {
+  Scenario s = defaultScenario();
+  s.tethers.topology = dynamics::TetherTopology::kRing;  // the default grid of 6: 3.35 m tether
+  const TetherLoadModel ring(TetherLoadModel::Kind::kStatic, s);
+  EXPECT_EQ(ring.anchorLoads(4, 0b0001).size(), 3u);
+  try {
+    (void)ring.anchorLoads(6, 0b000001);
+    ADD_FAILURE() << "over-stretched ring accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "robots");
+    EXPECT_THAT(e.what(), HasSubstr("no tether network of 6 robots"));
+    EXPECT_THAT(e.what(), HasSubstr("beyond max_length_m"));
+  }
+  s.tethers.topology = dynamics::TetherTopology::kEdges;
+  s.tethers.edges = {{0, 1}, {0, 2}, {0, 3}, {0, 4}};
+  const TetherLoadModel edges(TetherLoadModel::Kind::kStatic, s);
+  EXPECT_EQ(edges.anchorLoads(4, 0b0001).size(), 3u);
+  EXPECT_THROW((void)edges.anchorLoads(3, 0b001), InputError);  // node 4 of 3 robots
+  EXPECT_THROW((void)makeTetherLoadModel("shared", s), InputError);
+  s.robot.mass = 0.0;
+  EXPECT_THROW(TetherLoadModel(TetherLoadModel::Kind::kStatic, s), InputError);
+}
+
+TEST(TetherLoadModel, OverStretchedEquilibriumIsAFall) {
+  Scenario s = defaultScenario();
+  s.tethers.stiffness = 4.0;  // 2 m g / k = 5.6 m of stretch
+  const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
+  const auto loads = m.anchorLoads(2, 0b01);
+  ASSERT_EQ(loads.size(), 1u);
+  EXPECT_EQ(loads[0], std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+}  // namespace cliffhop::planner
