@@ -1,6 +1,16 @@
 # cliffhop::planner: scenarios (YAML in, YAML/JSON out), climb planning and budgets.
 # Depends on dynamics (and below).
 cliffhop_add_module(NAME planner
-  SOURCES src/scenario.cpp src/scenario_io.cpp src/montecarlo.cpp src/tether_load_model.cpp src/budget.cpp src/hop_cost_model.cpp src/plan.cpp
+  SOURCES
+    src/scenario.cpp
+    src/scenario_io.cpp
+    src/montecarlo.cpp
+    src/tether_load_model.cpp
+    src/budget.cpp
+    src/hop_cost_model.cpp
+    src/plan.cpp
+    src/site_source.cpp
+    src/stance_checker.cpp
+    src/fixed_gait.cpp
   PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp Threads::Threads)

@@ -25,4 +25,7 @@ Runner addReachCommand(CLI::App& app);
 /// `cliffhop budget`: how far and how long a fixed gait climbs on its propellant.
 Runner addBudgetCommand(CLI::App& app);
 
+/// `cliffhop plan`: plan a climb, every hop optimised and every stance checked.
+Runner addPlanCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add(addHopCommand(app));
   add(addReachCommand(app));
   add(addBudgetCommand(app));
+  add(addPlanCommand(app));
 
   try {
     app.parse(argc, argv);

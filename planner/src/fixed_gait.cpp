@@ -1,0 +1,179 @@
+#include "cliffhop/planner/fixed_gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/hop_optimizer.hpp"
+
+namespace cliffhop::planner {
+namespace {
+
+std::string where(const Eigen::Vector3d& p) {
+  return "(" + formatNumber(p.x(), 4) + ", " + formatNumber(p.z(), 4) + ")";
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> startStance(const Scenario& s, const SiteSource& sites, double radius,
+                                       std::string& why) {
+  std::vector<std::uint32_t> stance;
+  for (std::size_t r = 0; r < s.formation.positions.size(); ++r) {
+    const Eigen::Vector3d& p = s.formation.positions[r];
+    const auto site = sites.nearestUsable(Eigen::Vector3d(p.x(), 0.0, p.z()), radius);
+    if (!site) {
+      why = "robot " + std::to_string(r + 1) + " has no usable grip site within " +
+            formatNumber(radius, 3) + " m of its start " + where(p);
+      return {};
+    }
+    stance.push_back(*site);
+  }
+  return stance;
+}
+
+PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal_height,
+                         const FixedGaitOptions& o, const PlanProgress& progress) {
+  const int n = s.formation.robots;
+  if (!(goal_height > 0.0) || !std::isfinite(goal_height)) {
+    throw InputError("must be > 0 m, got " + formatNumber(goal_height), "--goal-height");
+  }
+  if (!(o.hop_rise > 0.0) || !std::isfinite(o.hop_rise)) {
+    throw InputError("must be > 0 m, got " + formatNumber(o.hop_rise), "--hop-rise");
+  }
+  if (o.hop_at_once < 1 || o.hop_at_once >= n) {
+    throw InputError("must be in [1, " + std::to_string(n - 1) + "] for " + std::to_string(n) +
+                         " robots, got " + std::to_string(o.hop_at_once),
+                     "--hop-at-once");
+  }
+
+  PlanResult out;
+  Plan& plan = out.plan;
+  plan.scenario = s;
+  plan.planner = "fixed-gait";
+  plan.objective = "none (fixed gait)";
+  plan.goal_height = goal_height;
+  std::string why;
+  std::vector<std::uint32_t> stance = startStance(s, sites, o.site_radius, why);
+  if (stance.empty()) {
+    out.reason = why;
+    return out;
+  }
+  const StanceChecker checker(s, sites, o.stance);
+  for (std::uint32_t site : stance) {
+    plan.start_sites.push_back(site);
+    plan.start_W.push_back(sites.robotCentre(site, s.robot.radius()));
+  }
+  const StanceVerdict first = checker.check(stance, s.robot.mass, 0);
+  if (!first.valid) {
+    out.reason = "the start stance is not valid: " + first.reason;
+    return out;
+  }
+  double z_start = std::numeric_limits<double>::infinity();
+  for (std::uint32_t site : stance) z_start = std::min(z_start, sites.site(site).position.z());
+
+  std::vector<double> mass(static_cast<std::size_t>(n), s.robot.mass);
+  double clock = 0.0;
+  const double r = s.robot.radius();
+  auto lowest = [&] {
+    double z = std::numeric_limits<double>::infinity();
+    for (std::uint32_t site : stance) z = std::min(z, sites.site(site).position.z());
+    return z - z_start;
+  };
+
+  while (lowest() < goal_height - 1e-9) {
+    // One round: groups of hop_at_once robots in order, each group hopping together.
+    for (int g0 = 0; g0 < n; g0 += o.hop_at_once) {
+      const int g1 = std::min(n, g0 + o.hop_at_once);
+      dynamics::RobotMask hopping = 0;
+      for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
+      const double heaviest = *std::max_element(mass.begin(), mass.end());
+      const StanceVerdict before = checker.check(stance, heaviest, hopping);
+      if (!before.valid) {
+        out.reason =
+            "stuck at height " + formatNumber(lowest(), 4) + " m before the hop of " +
+            (g1 - g0 == 1 ? "robot " + std::to_string(g0 + 1)
+                          : "robots " + std::to_string(g0 + 1) + "-" + std::to_string(g1)) +
+            ": " + before.reason;
+        plan.computeTotals();
+        return out;
+      }
+      std::vector<std::uint32_t> next = stance;
+      double group_time = 0.0;
+      std::vector<PlannedHop> group;
+      for (int k = g0; k < g1; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        const Eigen::Vector3d from = sites.site(stance[ks]).position;
+        const Eigen::Vector3d ideal = from + Eigen::Vector3d(0.0, 0.0, o.hop_rise);
+        const auto to = sites.nearestUsable(ideal, o.site_radius);
+        if (!to) {
+          out.reason = "stuck at height " + formatNumber(lowest(), 4) + " m: robot " +
+                       std::to_string(k + 1) + " finds no usable grip site within " +
+                       formatNumber(o.site_radius, 3) + " m of " + where(ideal);
+          plan.computeTotals();
+          return out;
+        }
+        next[ks] = *to;
+        dynamics::HopRequest req;
+        req.robot = s.robot;
+        req.mass = mass[ks];
+        req.gravity = dynamics::GravityField::of(s.body);
+        req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+        req.start_W = sites.robotCentre(stance[ks], r);
+        req.target_W = sites.robotCentre(*to, r);
+        req.terrain = sites.clearance();
+        const dynamics::HopSolution hop = dynamics::optimizeHop(req);
+        if (hop.status != dynamics::HopStatus::kOptimal) {
+          out.reason = "stuck at height " + formatNumber(lowest(), 4) + " m: robot " +
+                       std::to_string(k + 1) + "'s hop to " + where(sites.site(*to).position) +
+                       " cannot be made: " + hop.reason;
+          plan.computeTotals();
+          return out;
+        }
+        const double left = s.robot.propellant - (s.robot.mass - mass[ks]);
+        if (hop.propellant > left) {
+          out.reason = "out of propellant at height " + formatNumber(lowest(), 4) + " m: robot " +
+                       std::to_string(k + 1) + " has " + formatNumber(left * 1000.0, 4) +
+                       " g left, its next hop needs " + formatNumber(hop.propellant * 1000.0, 4) +
+                       " g";
+          plan.computeTotals();
+          return out;
+        }
+        PlannedHop ph;
+        ph.robot = k + 1;
+        ph.from_site = stance[ks];
+        ph.to_site = *to;
+        ph.from_W = req.start_W;
+        ph.to_W = req.target_W;
+        ph.start_time = clock;
+        ph.duration = hop.flight_time;
+        ph.propellant = hop.propellant;
+        ph.mass_before = mass[ks];
+        ph.contingency_margin = before.contingency_margin;
+        for (const dynamics::HopNode& node : hop.nodes)
+          ph.thrust.push_back({node.t, node.thrust_W});
+        mass[ks] -= hop.propellant;
+        group_time = std::max(group_time, hop.flight_time);
+        group.push_back(std::move(ph));
+      }
+      const StanceVerdict after =
+          checker.check(next, *std::max_element(mass.begin(), mass.end()), 0);
+      if (!after.valid) {
+        out.reason = "stuck at height " + formatNumber(lowest(), 4) +
+                     " m: the stance after the hop is not valid: " + after.reason;
+        plan.computeTotals();
+        return out;
+      }
+      for (auto& h : group) plan.hops.push_back(std::move(h));
+      stance = next;
+      clock += group_time;
+      if (progress) progress(plan.hops.size(), lowest());
+      if (lowest() >= goal_height - 1e-9) break;
+    }
+  }
+  plan.computeTotals();
+  out.solved = true;
+  return out;
+}
+
+}  // namespace cliffhop::planner

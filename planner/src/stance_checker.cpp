@@ -1,0 +1,112 @@
+#include "cliffhop/planner/stance_checker.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/dynamics/tether_catch.hpp"
+#include "cliffhop/dynamics/tether_statics.hpp"
+
+namespace cliffhop::planner {
+
+StanceChecker::StanceChecker(const Scenario& scenario, const SiteSource& sites,
+                             StanceOptions options)
+    : scenario_(scenario), sites_(sites), options_(options) {}
+
+std::vector<Eigen::Vector3d> StanceChecker::centres(std::span<const std::uint32_t> stance) const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(stance.size());
+  for (std::uint32_t s : stance) out.push_back(sites_.robotCentre(s, scenario_.robot.radius()));
+  return out;
+}
+
+StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double mass,
+                                   dynamics::RobotMask hopping) const {
+  StanceVerdict v;
+  const int n = static_cast<int>(stance.size());
+  const double g = scenario_.body.surface_gravity;
+  for (int r = 0; r < n; ++r) {
+    if (!sites_.site(stance[static_cast<std::size_t>(r)]).usable) {
+      v.reason = "robot " + std::to_string(r + 1) + " is on an unusable site";
+      return v;
+    }
+  }
+  std::vector<Eigen::Vector3d> pos = centres(stance);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if ((pos[static_cast<std::size_t>(a)] - pos[static_cast<std::size_t>(b)]).norm() <
+          scenario_.robot.diameter) {
+        v.reason = "robots " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " overlap";
+        return v;
+      }
+    }
+  }
+  // A stance that stretches a robot-to-robot tether beyond its stop is not a stance.
+  std::optional<dynamics::TetherNetwork> net;
+  try {
+    net.emplace(scenario_.tethers, pos);
+  } catch (const InputError& e) {
+    v.reason = std::string("tethers: ") + e.detail();
+    return v;
+  }
+  std::vector<dynamics::GripCapacity> grips;
+  grips.reserve(stance.size());
+  for (std::uint32_t s : stance) grips.push_back(sites_.site(s).grip);
+
+  const dynamics::StaticsSolution eq =
+      dynamics::solveStatics(*net, dynamics::allRobots(n), mass, g);
+  if (eq.status != dynamics::StaticsStatus::kConverged) {
+    v.reason = std::string("equilibrium: ") + dynamics::toString(eq.status);
+    return v;
+  }
+  v.equilibrium_margin = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < n; ++r) {
+    const double u =
+        grips[static_cast<std::size_t>(r)].utilisation(eq.wall_forces[static_cast<std::size_t>(r)]);
+    v.equilibrium_margin =
+        std::min(v.equilibrium_margin, u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
+    if (u > 1.0) {
+      v.reason = "robot " + std::to_string(r + 1) + "'s grip is overloaded in equilibrium";
+      return v;
+    }
+  }
+  v.contingency_margin = std::numeric_limits<double>::infinity();
+  if (hopping != 0) {
+    const dynamics::CascadeResult c = dynamics::solveCascade(*net, hopping, grips, mass, g);
+    if (c.status != dynamics::CascadeStatus::kStable || !c.release_order.empty()) {
+      v.reason = "contingency: if the hopping robots fail to grip, " +
+                 (c.release_order.empty()
+                      ? std::string(dynamics::toString(c.status))
+                      : "robot " + std::to_string(c.release_order.front()) + " lets go");
+      return v;
+    }
+    for (int r = 0; r < n; ++r) {
+      if (dynamics::contains(hopping, r)) continue;
+      const double u = c.utilisation[static_cast<std::size_t>(r)];
+      v.contingency_margin = std::min(v.contingency_margin,
+                                      u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
+    }
+    if (options_.dynamic_catch) {
+      const dynamics::CatchResult k = dynamics::simulateCatch(*net, hopping, mass, g);
+      if (k.status != dynamics::CatchStatus::kCaught) {
+        v.reason = std::string("dynamic catch: ") + dynamics::toString(k.status);
+        return v;
+      }
+      for (int r = 0; r < n; ++r) {
+        if (dynamics::contains(hopping, r)) continue;
+        const double u = grips[static_cast<std::size_t>(r)].utilisation(
+            k.peak_wall_force[static_cast<std::size_t>(r)]);
+        v.contingency_margin = std::min(
+            v.contingency_margin, u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
+        if (u > 1.0) {
+          v.reason = "dynamic catch: robot " + std::to_string(r + 1) + " is snatched off";
+          return v;
+        }
+      }
+    }
+  }
+  v.valid = true;
+  return v;
+}
+
+}  // namespace cliffhop::planner
