@@ -25,6 +25,9 @@ Runner addReachCommand(CLI::App& app);
 /// `cliffhop budget`: how far and how long a fixed gait climbs on its propellant.
 Runner addBudgetCommand(CLI::App& app);
 
+/// `cliffhop terrain generate | import | info`: cliffs in OctoMap with rated grip sites.
+Runner addTerrainCommand(CLI::App& app);
+
 /// `cliffhop plan`: plan a climb, every hop optimised and every stance checked.
 Runner addPlanCommand(CLI::App& app);
 

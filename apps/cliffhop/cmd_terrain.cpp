@@ -1,0 +1,306 @@
+// `cliffhop terrain generate | import | info`: cliffs as OctoMap octrees with rated grip sites
+// (docs/terrain.md). generate makes a fractal cliff, import a terrain from a point cloud,
+// info summarises an octree (and its .sites file).
+
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "cli.hpp"
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/terrain/cliff.hpp"
+#include "cliffhop/terrain/scanned_terrain.hpp"
+#include "cliffhop/terrain/site_file.hpp"
+#include "cliffhop/terrain/terrain.hpp"
+#include "commands.hpp"
+
+namespace cliffhop::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Progress on stderr: redrawn in place on a terminal (after 0.3 s), a line every 10 % in a
+/// log once the run has taken more than a second; nothing for short runs.
+class TerrainProgress {
+ public:
+  explicit TerrainProgress(std::string label)
+      : label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
+  ~TerrainProgress() {
+    if (drawn_) std::cerr << '\n';
+  }
+  TerrainProgress(const TerrainProgress&) = delete;
+  TerrainProgress& operator=(const TerrainProgress&) = delete;
+
+  void operator()(double fraction) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (tty_) {
+      if (elapsed < 0.3 && !drawn_) return;
+      std::cerr << '\r' << label_ << ": " << percent << " % (" << formatNumber(elapsed, 2) << " s)"
+                << std::flush;
+      drawn_ = true;
+    } else if (elapsed >= 1.0 && percent / 10 > last_decile_) {
+      last_decile_ = percent / 10;
+      std::cerr << label_ << ": " << percent << " % (" << formatNumber(elapsed, 2) << " s)\n";
+    }
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  Clock::time_point start_;
+  bool drawn_{false};
+  int last_decile_{0};
+};
+
+/// The library's key of a bad value as the option that set it.
+InputError asOption(const InputError& e, const std::map<std::string, std::string>& options) {
+  const auto it = options.find(e.key());
+  if (it == options.end()) return e;
+  return InputError(e.detail(), it->second, e.file(), e.line());
+}
+
+nlohmann::ordered_json vec(const Eigen::Vector3d& v) {
+  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+nlohmann::ordered_json infoJson(const terrain::Terrain& t, const std::string& file,
+                                const std::string& sites_file) {
+  const terrain::TerrainStats s = t.stats();
+  nlohmann::ordered_json j;
+  j["file"] = file;
+  j["sites_file"] =
+      sites_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(sites_file);
+  j["bounds_m"] = {{"min", vec(s.bounds_min)}, {"max", vec(s.bounds_max)}};
+  j["resolution_m"] = s.resolution;
+  j["occupied_voxels"] = s.occupied_voxels;
+  j["octree_nodes"] = s.octree_nodes;
+  j["grip_sites"] = s.grip_sites;
+  j["usable_grip_sites"] = s.usable_grip_sites;
+  j["memory_bytes"] = s.memory_bytes;
+  j["holding_force_n"] = {{"mean", s.force_mean},
+                          {"min", s.force_mean_min},
+                          {"max", s.force_mean_max},
+                          {"p05_mean", s.force_p05_mean},
+                          {"usable_mean", s.usable_force_mean}};
+  j["min_holding_force_n"] = t.siteParams().min_holding_force;
+  j["site_spacing_m"] = t.siteParams().spacing;
+  auto classes = nlohmann::ordered_json::array();
+  for (std::size_t c = 0; c < t.regionClasses().size(); ++c) {
+    const auto& k = t.regionClasses()[c];
+    classes.push_back(
+        {{"name", k.name},
+         {"roughness_m", k.micro.roughness},
+         {"fractal_dimension", k.micro.fractal_dimension},
+         {"engaged_mean", k.rating.engaged_mean},
+         {"force_mean_n", k.rating.force_mean},
+         {"force_std_n", k.rating.force_std},
+         {"force_p05_n", k.rating.force_p05},
+         {"shear_capacity_n", k.rating.shear_capacity},
+         {"pull_off_capacity_n", k.rating.pull_off_capacity},
+         {"sites", c < s.sites_per_class.size() ? s.sites_per_class[c][0] : 0},
+         {"usable_sites", c < s.sites_per_class.size() ? s.sites_per_class[c][1] : 0}});
+  }
+  j["region_classes"] = classes;
+  return j;
+}
+
+void printInfo(const terrain::Terrain& t, const std::string& file, const std::string& sites_file) {
+  const terrain::TerrainStats s = t.stats();
+  std::cout << "Terrain " << file
+            << (sites_file.empty() ? " (no site file: sites derived from the voxels)"
+                                   : " with sites " + sites_file)
+            << "\n\n";
+  Table a({"quantity", "value"});
+  const auto xyz = [](const Eigen::Vector3d& v) {
+    return "[" + formatNumber(v.x(), 5) + ", " + formatNumber(v.y(), 5) + ", " +
+           formatNumber(v.z(), 5) + "] m";
+  };
+  a.add({"bounds min", xyz(s.bounds_min)});
+  a.add({"bounds max", xyz(s.bounds_max)});
+  a.add({"resolution", formatNumber(s.resolution) + " m"});
+  a.add({"occupied voxels", std::to_string(s.occupied_voxels)});
+  a.add({"octree nodes", std::to_string(s.octree_nodes)});
+  a.add({"grip sites", std::to_string(s.grip_sites)});
+  a.add({"usable grip sites", std::to_string(s.usable_grip_sites) + " (>= " +
+                                  formatNumber(t.siteParams().min_holding_force) + " N)"});
+  a.add({"mean holding force", formatNumber(s.force_mean, 4) + " N (usable sites " +
+                                   formatNumber(s.usable_force_mean, 4) + " N)"});
+  a.add({"memory", formatNumber(static_cast<double>(s.memory_bytes) / 1e6, 4) + " MB"});
+  a.print(std::cout);
+  std::cout << "\nRegion classes (each rated once by the microspine model)\n\n";
+  Table c({"class", "G [m]", "engaged", "mean [N]", "p05 [N]", "pull-off [N]", "sites", "usable"});
+  for (std::size_t i = 0; i < t.regionClasses().size(); ++i) {
+    const auto& k = t.regionClasses()[i];
+    c.add({k.name, formatNumber(k.micro.roughness, 3), formatNumber(k.rating.engaged_mean, 3),
+           formatNumber(k.rating.force_mean, 4), formatNumber(k.rating.force_p05, 4),
+           formatNumber(k.rating.pull_off_capacity, 3),
+           std::to_string(i < s.sites_per_class.size() ? s.sites_per_class[i][0] : 0),
+           std::to_string(i < s.sites_per_class.size() ? s.sites_per_class[i][1] : 0)});
+  }
+  c.print(std::cout);
+}
+
+void report(const terrain::Terrain& t, const std::string& out, bool json, double seconds) {
+  if (json) {
+    nlohmann::ordered_json j = infoJson(t, out, terrain::siteFilePath(out).string());
+    j["seconds"] = seconds;
+    printJson(j);
+  } else {
+    printInfo(t, out, terrain::siteFilePath(out).string());
+  }
+  std::cerr << "wrote " << out << " and " << terrain::siteFilePath(out).string() << " ("
+            << formatNumber(seconds, 3) << " s)\n";
+}
+
+}  // namespace
+
+Runner addTerrainCommand(CLI::App& app) {
+  struct Options {
+    CommonOptions common;
+    terrain::CliffParams cliff;
+    terrain::ImportParams import;
+    std::string out;
+    std::string cloud;
+    std::string info_file;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "terrain",
+      "Cliffs as OctoMap octrees (.bt, .ot) with grip sites rated by the microspine model, "
+      "saved in a .sites file beside the octree: generate a fractal cliff, import a scan, or "
+      "summarise a terrain.");
+  sub->require_subcommand(1);
+
+  CLI::App* gen = sub->add_subcommand(
+      "generate",
+      "Generate a cliff (wall frame: x along the wall, z up, y out of the wall) with macro "
+      "relief, ledges, overhangs, smooth slabs, cracks and patches of differing micro-roughness");
+  addCommonOptions(*gen, opts->common);
+  auto& c = opts->cliff;
+  gen->add_option("--out", opts->out, "octree file to write, .bt or .ot (and its .sites)")
+      ->required();
+  gen->add_option("--width", c.width, "extent along the wall [m]")->capture_default_str();
+  gen->add_option("--height", c.height, "extent up the wall [m]")->capture_default_str();
+  gen->add_option("--resolution", c.resolution, "voxel size [m]")->capture_default_str();
+  gen->add_option("--seed", c.seed, "seed of the relief and the features")->capture_default_str();
+  gen->add_option("--slope-deg", c.slope_deg,
+                  "mean wall angle from horizontal: 90 vertical, > 90 overhanging [deg]")
+      ->capture_default_str();
+  gen->add_option("--relief", c.relief, "RMS of the macro relief [m]")->capture_default_str();
+  gen->add_option("--ledges", c.ledges_per_1000m2, "ledges per 1000 m^2")->capture_default_str();
+  gen->add_option("--overhangs", c.overhangs_per_1000m2, "overhanging bands per 1000 m^2")
+      ->capture_default_str();
+  gen->add_option("--slabs", c.slabs_per_1000m2, "smooth slabs per 1000 m^2")
+      ->capture_default_str();
+  gen->add_option("--cracks", c.cracks_per_1000m2, "cracks per 1000 m^2")->capture_default_str();
+  gen->add_option("--site-spacing", c.sites.spacing, "distance between grip sites [m]")
+      ->capture_default_str();
+  gen->add_option("--min-force", c.sites.min_holding_force,
+                  "least design capacity of a usable site [N]")
+      ->capture_default_str();
+  gen->add_option("--rating-spines", c.sites.rating_spines,
+                  "spine drags simulated per region-class rating (0: the skin's count)")
+      ->capture_default_str();
+
+  CLI::App* imp = sub->add_subcommand(
+      "import",
+      "Make a terrain from a point cloud (.xyz text, .ply ascii or binary little-endian) given "
+      "in the wall frame: voxels, height field, grip sites with PCA normals");
+  addCommonOptions(*imp, opts->common);
+  imp->add_option("cloud", opts->cloud, "point cloud file")->required();
+  imp->add_option("--out", opts->out, "octree file to write, .bt or .ot (and its .sites)")
+      ->required();
+  auto& ip = opts->import;
+  imp->add_option("--resolution", ip.resolution, "voxel size [m]")->capture_default_str();
+  imp->add_option("--site-spacing", ip.sites.spacing, "distance between grip sites [m]")
+      ->capture_default_str();
+  imp->add_option("--roughness", ip.micro.roughness,
+                  "fractal roughness G assumed for the scanned rock [m]")
+      ->capture_default_str();
+  imp->add_option("--min-force", ip.sites.min_holding_force,
+                  "least design capacity of a usable site [N]")
+      ->capture_default_str();
+
+  CLI::App* info = sub->add_subcommand(
+      "info",
+      "Summarise an octree (.bt or .ot) and its grip sites: bounds, voxels, sites, holding "
+      "forces, memory. Without a .sites file the sites are derived from the voxels.");
+  addCommonOptions(*info, opts->common);
+  info->add_option("file", opts->info_file, "octree file, .bt or .ot")->required();
+
+  return [opts, gen, imp, info]() {
+    const planner::Scenario scenario = resolveScenario(opts->common);
+    const auto start = Clock::now();
+    const auto seconds = [&] {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    if (gen->parsed()) {
+      const std::map<std::string, std::string> names{{"width_m", "--width"},
+                                                     {"height_m", "--height"},
+                                                     {"resolution_m", "--resolution"},
+                                                     {"seed", "--seed"},
+                                                     {"slope_deg", "--slope-deg"},
+                                                     {"relief_m", "--relief"},
+                                                     {"ledges_per_1000m2", "--ledges"},
+                                                     {"overhangs_per_1000m2", "--overhangs"},
+                                                     {"slabs_per_1000m2", "--slabs"},
+                                                     {"cracks_per_1000m2", "--cracks"},
+                                                     {"sites.spacing_m", "--site-spacing"},
+                                                     {"sites.min_holding_force_n", "--min-force"},
+                                                     {"sites.rating_spines", "--rating-spines"}};
+      terrain::Terrain t;
+      try {
+        opts->cliff.validate();
+        TerrainProgress progress("terrain generate");
+        t = terrain::generateCliff(opts->cliff, scenario.microspines,
+                                   [&](double f) { progress(f); });
+      } catch (const InputError& e) {
+        throw asOption(e, names);
+      }
+      t.save(opts->out);
+      report(t, opts->out, opts->common.json, seconds());
+      return int{kExitOk};
+    }
+    if (imp->parsed()) {
+      const std::map<std::string, std::string> names{{"resolution_m", "--resolution"},
+                                                     {"sites.spacing_m", "--site-spacing"},
+                                                     {"micro.roughness_m", "--roughness"},
+                                                     {"sites.min_holding_force_n", "--min-force"}};
+      terrain::Terrain t;
+      try {
+        opts->import.validate();
+        TerrainProgress progress("terrain import");
+        t = terrain::importPointCloud(opts->cloud, opts->import, scenario.microspines,
+                                      [&](double f) { progress(f); });
+      } catch (const InputError& e) {
+        throw asOption(e, names);
+      }
+      t.save(opts->out);
+      report(t, opts->out, opts->common.json, seconds());
+      return int{kExitOk};
+    }
+    if (info->parsed()) {
+      const std::string sites = terrain::siteFilePath(opts->info_file).string();
+      std::error_code ec;
+      const bool has_sites = std::filesystem::exists(sites, ec);
+      terrain::SiteParams sp;
+      const terrain::Terrain t = terrain::Terrain::load(opts->info_file, scenario.microspines, sp);
+      if (opts->common.json) {
+        printJson(infoJson(t, opts->info_file, has_sites ? sites : ""));
+      } else {
+        printInfo(t, opts->info_file, has_sites ? sites : "");
+      }
+      return int{kExitOk};
+    }
+    return int{kExitInternal};
+  };
+}
+
+}  // namespace cliffhop::app

@@ -1,0 +1,119 @@
+#include "cliffhop/terrain/terrain.hpp"
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <filesystem>
+#include <functional>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/terrain/cliff.hpp"
+#include "cliffhop/terrain/site_file.hpp"
+
+namespace {
+
+using namespace cliffhop::terrain;
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "cliffhop-test-terrain";
+  fs::create_directories(d);
+  return d / name;
+}
+
+const Terrain& smallCliff() {
+  static const Terrain t = [] {
+    CliffParams p;
+    p.width = 6.0;
+    p.height = 12.0;
+    p.ledges_per_1000m2 = 20.0;
+    p.sites.rating_spines = 24;
+    p.sites.rating_resamples = 200;
+    return generateCliff(p);
+  }();
+  return t;
+}
+
+TEST(Terrain, SavesAndLoadsBtAndOtWithItsSites) {
+  const Terrain& t = smallCliff();
+  for (const char* name : {"cliff.bt", "cliff.ot"}) {
+    const fs::path p = scratch(name);
+    t.save(p);
+    EXPECT_TRUE(fs::exists(siteFilePath(p)));
+    const Terrain u = Terrain::load(p);
+    const auto a = t.stats();
+    const auto b = u.stats();
+    EXPECT_EQ(a.occupied_voxels, b.occupied_voxels) << name;
+    EXPECT_EQ(a.grip_sites, b.grip_sites);
+    EXPECT_EQ(a.usable_grip_sites, b.usable_grip_sites);
+    EXPECT_EQ(a.bounds_min, b.bounds_min);
+    EXPECT_EQ(a.bounds_max, b.bounds_max);
+    EXPECT_EQ(u.heightField().heights(), t.heightField().heights());
+    ASSERT_EQ(u.regionClasses().size(), 4U);
+    EXPECT_EQ(u.regionClasses()[1].name, "rough");
+    EXPECT_EQ(u.sites()[7].position, t.sites()[7].position);
+  }
+}
+
+TEST(Terrain, LoadsAnOctreeWithoutSitesByDerivingThem) {
+  const fs::path p = scratch("bare.bt");
+  smallCliff().save(p);
+  fs::remove(siteFilePath(p));
+  SiteParams sp;
+  sp.rating_spines = 24;
+  sp.rating_resamples = 200;
+  const Terrain u = Terrain::load(p, {}, sp);
+  EXPECT_GT(u.sites().size(), 200U);
+  EXPECT_EQ(u.regionClasses().size(), 1U);
+  // The derived height field is the voxelised one: within a voxel of the original.
+  const auto& a = smallCliff().heightField();
+  const auto& b = u.heightField();
+  for (double x = 0.5; x < 5.5; x += 0.7) {
+    for (double z = 0.5; z < 11.5; z += 0.9) EXPECT_NEAR(a.height(x, z), b.height(x, z), 0.1);
+  }
+}
+
+TEST(Terrain, ClearanceIsTheHopOptimisersQuery) {
+  const Terrain& t = smallCliff();
+  // dynamics::ClearanceQuery::distance has exactly this type.
+  const std::function<double(const Eigen::Vector3d&, Eigen::Vector3d*)> f = t.clearance();
+  const double h = t.heightField().height(3.0, 6.0);
+  Eigen::Vector3d g;
+  const double d = f({3.0, h + 0.5, 6.0}, &g);
+  EXPECT_GT(d, 0.0);
+  EXPECT_LE(d, 0.5 + 1e-9);
+  EXPECT_GT(g.y(), 0.0);
+  EXPECT_LT(f({3.0, h - 0.2, 6.0}, nullptr), 0.0);
+  EXPECT_TRUE(t.sphereCollides({3.0, h + 0.1, 6.0}, 0.15));
+  EXPECT_FALSE(t.sphereCollides({3.0, h + 3.0, 6.0}, 0.15));
+}
+
+TEST(Terrain, SiteQueriesFindRatedSites) {
+  const Terrain& t = smallCliff();
+  std::vector<std::uint32_t> near;
+  const auto& s = t.sites()[t.sites().size() / 2];
+  t.siteIndex().radius(s.position, 1.0, near);
+  EXPECT_GT(near.size(), 10U);
+  EXPECT_EQ(t.siteIndex().nearest(s.position), static_cast<std::int64_t>(t.sites().size() / 2));
+  EXPECT_EQ(t.ratingOf(s).force_mean, s.force_mean);
+  const auto st = t.stats();
+  EXPECT_GT(st.memory_bytes, 0U);
+  EXPECT_GT(st.force_mean_max, st.force_mean_min);
+}
+
+TEST(Terrain, FailedSaveLeavesNothing) {
+  const Terrain& t = smallCliff();
+  EXPECT_THROW(t.save(scratch("no/dir/c.bt")), cliffhop::InputError);
+  EXPECT_THROW(t.save(scratch("c.png")), cliffhop::InputError);
+  EXPECT_FALSE(fs::exists(scratch("c.sites")));
+  EXPECT_THROW((void)Terrain::load(scratch("missing.bt")), cliffhop::InputError);
+}
+
+TEST(Terrain, CorruptSiteFileIsAnError) {
+  const fs::path p = scratch("corrupt.bt");
+  smallCliff().save(p);
+  fs::resize_file(siteFilePath(p), fs::file_size(siteFilePath(p)) - 10);
+  EXPECT_THROW((void)Terrain::load(p), cliffhop::InputError);
+}
+
+}  // namespace
