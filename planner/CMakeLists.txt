@@ -12,5 +12,7 @@ cliffhop_add_module(NAME planner
     src/site_source.cpp
     src/stance_checker.cpp
     src/fixed_gait.cpp
+    src/exact_hop.cpp
+    src/stance_search.cpp
   PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp Threads::Threads)

@@ -5,7 +5,7 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/planner/exact_hop.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -74,7 +74,6 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
 
   std::vector<double> mass(static_cast<std::size_t>(n), s.robot.mass);
   double clock = 0.0;
-  const double r = s.robot.radius();
   auto lowest = [&] {
     double z = std::numeric_limits<double>::infinity();
     for (std::uint32_t site : stance) z = std::min(z, sites.site(site).position.z());
@@ -114,47 +113,19 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
           return out;
         }
         next[ks] = *to;
-        dynamics::HopRequest req;
-        req.robot = s.robot;
-        req.mass = mass[ks];
-        req.gravity = dynamics::GravityField::of(s.body);
-        req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
-        req.start_W = sites.robotCentre(stance[ks], r);
-        req.target_W = sites.robotCentre(*to, r);
-        req.terrain = sites.clearance();
-        const dynamics::HopSolution hop = dynamics::optimizeHop(req);
-        if (hop.status != dynamics::HopStatus::kOptimal) {
-          out.reason = "stuck at height " + formatNumber(lowest(), 4) + " m: robot " +
-                       std::to_string(k + 1) + "'s hop to " + where(sites.site(*to).position) +
-                       " cannot be made: " + hop.reason;
+        std::optional<PlannedHop> ph =
+            solveExactHop(s, sites, k, stance[ks], *to, mass[ks], clock, why);
+        if (!ph) {
+          out.reason =
+              (why.find("propellant") != std::string::npos ? "out of propellant" : "stuck") +
+              std::string(" at height ") + formatNumber(lowest(), 4) + " m: " + why;
           plan.computeTotals();
           return out;
         }
-        const double left = s.robot.propellant - (s.robot.mass - mass[ks]);
-        if (hop.propellant > left) {
-          out.reason = "out of propellant at height " + formatNumber(lowest(), 4) + " m: robot " +
-                       std::to_string(k + 1) + " has " + formatNumber(left * 1000.0, 4) +
-                       " g left, its next hop needs " + formatNumber(hop.propellant * 1000.0, 4) +
-                       " g";
-          plan.computeTotals();
-          return out;
-        }
-        PlannedHop ph;
-        ph.robot = k + 1;
-        ph.from_site = stance[ks];
-        ph.to_site = *to;
-        ph.from_W = req.start_W;
-        ph.to_W = req.target_W;
-        ph.start_time = clock;
-        ph.duration = hop.flight_time;
-        ph.propellant = hop.propellant;
-        ph.mass_before = mass[ks];
-        ph.contingency_margin = before.contingency_margin;
-        for (const dynamics::HopNode& node : hop.nodes)
-          ph.thrust.push_back({node.t, node.thrust_W});
-        mass[ks] -= hop.propellant;
-        group_time = std::max(group_time, hop.flight_time);
-        group.push_back(std::move(ph));
+        ph->contingency_margin = before.contingency_margin;
+        mass[ks] -= ph->propellant;
+        group_time = std::max(group_time, ph->duration);
+        group.push_back(std::move(*ph));
       }
       const StanceVerdict after =
           checker.check(next, *std::max_element(mass.begin(), mass.end()), 0);

@@ -180,8 +180,9 @@ check "budget weak throttle exits 3" run 3 budget --throttle 0.5
 check "budget bad accounting exits 2" run 2 budget --accounting optimistic
 
 # cliffhop montecarlo --model tethered|dynamic: per-anchor loads from the tether statics and
-# the dynamic catch, with the cascade.
-check "montecarlo tethered" run 0 montecarlo --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json
+# the dynamic catch, with the cascade; on the stiff pretensioned X of the example.
+taut="$src/examples/mars-4-taut-x.yaml"
+check "montecarlo tethered" run 0 montecarlo --scenario "$taut" --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json
 check "montecarlo tethered answer" python3 - "$tmp/out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -191,9 +192,9 @@ assert crit[(2, 1)] == 14, crit  # two robots: one anchor holds 2 m g, as in the
 assert crit[(4, 1)] > 9 and crit[(3, 2)] >= 22, crit  # unequal loads need more than shared
 PY
 cp "$tmp/out" "$tmp/tethered.json"
-check "montecarlo tethered on 1 thread" run 0 montecarlo --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json --threads 1
+check "montecarlo tethered on 1 thread" run 0 montecarlo --scenario "$taut" --model tethered --robots 2-4 --failing 1,2 --spines 1-40 --trials 4000 --json --threads 1
 check "montecarlo tethered thread count does not change the answer" cmp -s "$tmp/tethered.json" "$tmp/out"
-check "montecarlo dynamic" run 0 montecarlo --model dynamic --robots 2,4 --spines 10,40,80,120 --trials 2000 --json
+check "montecarlo dynamic" run 0 montecarlo --scenario "$taut" --model dynamic --robots 2,4 --spines 10,40,80,120 --trials 2000 --json
 check "montecarlo dynamic needs more spines" python3 - "$tmp/out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -203,9 +204,9 @@ p = {(r["robots"], r["spines"]): r["p_fail"] for r in d["rows"]}
 assert p[(2, 10)] == 1.0 and p[(2, 40)] == 0.5 and p[(2, 80)] == 0.0, p
 assert p[(4, 10)] == 1.0 and p[(4, 120)] == 0.0, p
 PY
-check "montecarlo hooks" run 0 montecarlo --model tethered --grip hooks --robots 4 --spines 40 --trials 1000 --json
+check "montecarlo hooks" run 0 montecarlo --scenario "$taut" --model tethered --grip hooks --robots 4 --spines 40 --trials 1000 --json
 check "montecarlo hooks let go of the X" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['rows'][0]['p_fail'] > 0.2 and d['grip'] == 'hooks', d['rows']"
-check "montecarlo isotropic" run 0 montecarlo --model tethered --robots 4 --spines 40 --trials 1000 --json
+check "montecarlo isotropic" run 0 montecarlo --scenario "$taut" --model tethered --robots 4 --spines 40 --trials 1000 --json
 check "montecarlo isotropic holds the X" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['rows'][0]['p_fail'] == 0.0, d['rows']"
 check "montecarlo bad grip exits 2" run 2 montecarlo --model tethered --grip velcro
 check "montecarlo bad grip named" has "'--grip' must be isotropic or hooks, got 'velcro'" "$tmp/err"

@@ -9,8 +9,18 @@ namespace {
 using ::testing::HasSubstr;
 
 // The paper's square on a flat wall of sites every 0.25 m, each holding `shear` newtons.
+// The stiff, pretensioned X (examples/mars-4-taut-x.yaml): its anchors carry the tethers'
+// pull besides their weight.
+Scenario tautX() {
+  Scenario s = defaultScenario();
+  s.tethers.stiffness = 200.0;
+  s.tethers.rest_length = 1.0;
+  s.tethers.max_length = 2.5;
+  return s;
+}
+
 struct WallStance {
-  Scenario scenario = defaultScenario();
+  Scenario scenario = tautX();
   FlatWallSites sites;
   std::vector<std::uint32_t> stance;
   explicit WallStance(double shear)

@@ -11,6 +11,16 @@
 namespace cliffhop::planner {
 namespace {
 
+// The stiff, pretensioned X of examples/mars-4-taut-x.yaml: 1 m tethers, 200 N/m.
+Scenario tautX() {
+  Scenario s = defaultScenario();
+  s.tethers.stiffness = 200.0;
+  s.tethers.damping = 5.0;
+  s.tethers.rest_length = 1.0;
+  s.tethers.max_length = 2.5;
+  return s;
+}
+
 using ::testing::HasSubstr;
 
 constexpr double kW = 3.0 * 3.71;  // the paper's robot on Mars [N]
@@ -32,7 +42,7 @@ TEST(TetherLoadModel, DynamicPeakOfTwoRobotsIsTheSnatchLoad) {
   // A chain of two: robot 1, 1.5 m above robot 2, its tether already stretched s0 = 0.5 m,
   // falls past robot 2 to L0 + x below it. Undamped, energy balance:
   // k x^2 / 2 = k s0^2 / 2 + m g (1.5 + L0 + x).
-  Scenario s = defaultScenario();
+  Scenario s = tautX();
   s.tethers.topology = dynamics::TetherTopology::kChain;
   s.tethers.damping = 0.0;
   const TetherLoadModel m(TetherLoadModel::Kind::kDynamic, s);
@@ -86,7 +96,7 @@ TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
 }
 
 TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
-  Scenario s = defaultScenario();
+  Scenario s = tautX();  // pretension pulls every anchor sideways towards the hub
   TetherLoadOptions o;
   o.grip = GripDirections::kHooks;
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s, o);

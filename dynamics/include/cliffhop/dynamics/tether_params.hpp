@@ -33,10 +33,16 @@ struct TetherParams {
   TetherTopology topology{TetherTopology::kStar};  ///< how the robots are connected
   /// Explicit edges for topology "edges": node numbers, 0 the hub, 1..N the robots.
   std::vector<std::array<int, 2>> edges{};
-  double stiffness{200.0};  ///< spring constant k of one tether [N/m]
-  double damping{5.0};      ///< damping coefficient c of one tether [N s/m]
-  double rest_length{1.0};  ///< unstretched length [m]; slack (no force) when shorter
-  double max_length{2.5};   ///< length the tether cannot exceed (its stop) [m]
+  // The paper gives no tether constants. These let its gait work: in the 1.5 m square the
+  // robots are 1.06 m from the hub, so 1.75 m leaves the tethers slack at rest (no pretension
+  // loading the anchors), a 1.27 m hop of a top robot stays within the 3 m stop, and the fall
+  // of a top robot that fails to grip (about 2.8 m before the tether is taut) is caught by
+  // 100 N/m within the stop. examples/mars-4-taut-x.yaml is the stiff, pretensioned
+  // alternative (docs/formation-failure.md compares them).
+  double stiffness{100.0};   ///< spring constant k of one tether [N/m]
+  double damping{5.0};       ///< damping coefficient c of one tether [N s/m]
+  double rest_length{1.75};  ///< unstretched length [m]; slack (no force) when shorter
+  double max_length{3.0};    ///< length the tether cannot exceed (its stop) [m]
 
   template <class S, class V>
   static void describe(S& s, V& v) {

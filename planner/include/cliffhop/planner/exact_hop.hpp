@@ -1,0 +1,26 @@
+#pragma once
+/// \file exact_hop.hpp
+/// A planned hop solved exactly: the search and the fixed gait choose where a robot hops, this
+/// optimises the hop (Ipopt, with the terrain's clearance) at the robot's mass and makes it a
+/// hop of the plan, with its thrust profile.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cliffhop/planner/plan.hpp"
+#include "cliffhop/planner/scenario.hpp"
+#include "cliffhop/planner/site_source.hpp"
+
+namespace cliffhop::planner {
+
+/// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
+/// [kg], starting at \p start_time [s]. Nothing, with \p why set, when the hop cannot be made
+/// or needs more propellant than the robot has left.
+[[nodiscard]] std::optional<PlannedHop> solveExactHop(const Scenario& scenario,
+                                                      const SiteSource& sites, int robot,
+                                                      std::uint32_t from, std::uint32_t to,
+                                                      double mass, double start_time,
+                                                      std::string& why);
+
+}  // namespace cliffhop::planner

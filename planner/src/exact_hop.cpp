@@ -1,0 +1,48 @@
+#include "cliffhop/planner/exact_hop.hpp"
+
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/hop_optimizer.hpp"
+
+namespace cliffhop::planner {
+
+std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
+                                        std::uint32_t from, std::uint32_t to, double mass,
+                                        double start_time, std::string& why) {
+  const double r = s.robot.radius();
+  dynamics::HopRequest req;
+  req.robot = s.robot;
+  req.mass = mass;
+  req.gravity = dynamics::GravityField::of(s.body);
+  req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+  req.start_W = sites.robotCentre(from, r);
+  req.target_W = sites.robotCentre(to, r);
+  req.terrain = sites.clearance();
+  const dynamics::HopSolution hop = dynamics::optimizeHop(req);
+  const Eigen::Vector3d& p = sites.site(to).position;
+  if (hop.status != dynamics::HopStatus::kOptimal) {
+    why = "robot " + std::to_string(robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) + ", " +
+          formatNumber(p.z(), 4) + ") cannot be made: " + hop.reason;
+    return std::nullopt;
+  }
+  const double left = s.robot.propellant - (s.robot.mass - mass);
+  if (hop.propellant > left) {
+    why = "robot " + std::to_string(robot + 1) + " has " + formatNumber(left * 1000.0, 4) +
+          " g of propellant left, its next hop needs " + formatNumber(hop.propellant * 1000.0, 4) +
+          " g";
+    return std::nullopt;
+  }
+  PlannedHop ph;
+  ph.robot = robot + 1;
+  ph.from_site = from;
+  ph.to_site = to;
+  ph.from_W = req.start_W;
+  ph.to_W = req.target_W;
+  ph.start_time = start_time;
+  ph.duration = hop.flight_time;
+  ph.propellant = hop.propellant;
+  ph.mass_before = mass;
+  for (const dynamics::HopNode& node : hop.nodes) ph.thrust.push_back({node.t, node.thrust_W});
+  return ph;
+}
+
+}  // namespace cliffhop::planner

@@ -1,0 +1,96 @@
+#include "cliffhop/planner/stance_search.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace cliffhop::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+const HopCostModel& marsTable() {
+  static const HopCostModel m = [] {
+    HopTableGrid g;
+    g.rise_min = 0.25;
+    g.rise_max = 2.0;
+    g.rise_step = 0.25;
+    g.across_max = 1.0;
+    g.across_step = 0.25;
+    g.mass_levels = 2;
+    return HopCostModel(dynamics::RobotParams{}, dynamics::GravityField::uniform(3.71),
+                        dynamics::HopLimits{}, g);
+  }();
+  return m;
+}
+
+struct Wall {
+  Scenario scenario = defaultScenario();
+  FlatWallSites sites{-0.5, 2.0, -0.2, 12.0, 0.05, dynamics::GripCapacity::isotropic(45.0, 0.1)};
+  std::vector<std::uint32_t> start;
+  Wall() {
+    std::string why;
+    start = startStance(scenario, sites, 0.05, why);
+  }
+};
+
+TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
+  const Wall w;
+  SearchOptions o;
+  const SearchResult r = searchStances(w.scenario, w.sites, marsTable(), w.start, 5.0, o);
+  ASSERT_TRUE(r.solved) << r.reason;
+  EXPECT_GE(r.best_height, 5.0);
+  // Every step moves one robot up, and every stance on the path is a valid one.
+  const StanceChecker check(w.scenario, w.sites);
+  for (std::size_t k = 1; k < r.path.size(); ++k) {
+    int moved = 0;
+    for (std::size_t i = 0; i < r.path[k].stance.size(); ++i)
+      moved += r.path[k].stance[i] != r.path[k - 1].stance[i];
+    EXPECT_EQ(moved, 1);
+    EXPECT_TRUE(check.check(r.path[k].stance, 3.0, 0).valid);
+  }
+  const PlanResult plan =
+      planFromSearch(w.scenario, w.sites, r, 5.0, "stance-search", "propellant");
+  ASSERT_TRUE(plan.solved) << plan.reason;
+  const PlanResult gait = planFixedGait(w.scenario, w.sites, 5.0);
+  ASSERT_TRUE(gait.solved) << gait.reason;
+  double searched = 0.0, fixed = 0.0;
+  for (double p : plan.plan.totals.propellant_used) searched += p;
+  for (double p : gait.plan.totals.propellant_used) fixed += p;
+  // Longer hops cost less per metre: the search uses them where the tethers allow.
+  EXPECT_LT(searched, fixed);
+  EXPECT_GE(plan.plan.totals.height_climbed, 5.0);
+  EXPECT_GE(plan.plan.totals.worst_contingency_margin, 1.0);
+}
+
+TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {
+  const Wall w;
+  // Plain A* (weight 1) is optimal within its moves: each objective wins on its own measure.
+  SearchOptions prop;
+  prop.heuristic_weight = 1.0;
+  SearchOptions time = prop;
+  time.objective = SearchObjective{0.0, 1.0, 0.0};
+  const SearchResult a = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, prop);
+  const SearchResult b = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, time);
+  ASSERT_TRUE(a.solved && b.solved);
+  double ta = 0.0, tb = 0.0;
+  for (const auto& s : a.path) ta += s.cost.flight_time;
+  for (const auto& s : b.path) tb += s.cost.flight_time;
+  EXPECT_LE(tb, ta * (1 + 1e-9));
+  double pa = 0.0, pb = 0.0;
+  for (const auto& s : a.path) pa += s.cost.propellant;
+  for (const auto& s : b.path) pb += s.cost.propellant;
+  EXPECT_LE(pa, pb * (1 + 1e-9));
+}
+
+TEST(StanceSearch, SaysWhereItGotStuck) {
+  Wall w;
+  // Sites end at 12 m; the goal is above them.
+  const SearchResult r =
+      searchStances(w.scenario, w.sites, marsTable(), w.start, 20.0, SearchOptions{});
+  EXPECT_FALSE(r.solved);
+  EXPECT_THAT(r.reason, HasSubstr("stuck at height"));
+  EXPECT_GT(r.best_height, 10.0);
+}
+
+}  // namespace
+}  // namespace cliffhop::planner
