@@ -9,6 +9,7 @@ add_executable(cliffhop
   cliffhop/cmd_reach.cpp
   cliffhop/cmd_budget.cpp
   cliffhop/cmd_plan.cpp
+  cliffhop/cmd_simulate.cpp
   cliffhop/cmd_terrain.cpp)
 target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::build_flags)
 install(TARGETS cliffhop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

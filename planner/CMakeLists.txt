@@ -11,8 +11,9 @@ cliffhop_add_module(NAME planner
     src/plan.cpp
     src/site_source.cpp
     src/stance_checker.cpp
-    src/fixed_gait.cpp
-    src/exact_hop.cpp
+    src/fixed_gait.cpp src/exact_hop.cpp
+    src/climb_simulation.cpp
     src/stance_search.cpp
+    src/terrain_sites.cpp
   PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp Threads::Threads)

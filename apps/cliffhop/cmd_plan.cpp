@@ -12,6 +12,9 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/plan.hpp"
+#include "cliffhop/planner/stance_search.hpp"
+#include "cliffhop/planner/terrain_sites.hpp"
+#include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
@@ -28,6 +31,8 @@ Runner addPlanCommand(CLI::App& app) {
     double wall_height{0.0};
     bool dynamic_catch{false};
     std::string out;
+    std::string terrain;
+    double site_radius{0.35};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -42,8 +47,15 @@ Runner addPlanCommand(CLI::App& app) {
                   "height every robot must reach above the start [m]")
       ->capture_default_str();
   sub->add_option("--planner", o->planner,
-                  "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up)")
-      ->check(CLI::IsMember({"fixed-gait"}))
+                  "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up) "
+                  "or stance-search (weighted A* over grip-site stances, minimising --objective)")
+      ->check(CLI::IsMember({"fixed-gait", "stance-search"}))
+      ->capture_default_str();
+  sub->add_option("--terrain", o->terrain,
+                  "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
+                  "beside it); default: the paper's flat wall");
+  sub->add_option("--site-radius", o->site_radius,
+                  "how far from its ideal point (and from its start) a robot may grip [m]")
       ->capture_default_str();
   sub->add_option("--objective", o->objective,
                   "what the search minimises: propellant, time or risk")
@@ -68,21 +80,28 @@ Runner addPlanCommand(CLI::App& app) {
     const double wall_top = o->wall_height > 0.0 ? o->wall_height : o->goal_height + 5.0;
     checkOption("--wall-height", wall_top, Bounds::positive(), "m");
 
-    double x_min = 0.0, x_max = 0.0, z_min = 0.0;
-    for (const auto& p : s.formation.positions) {
-      x_min = std::min(x_min, p.x());
-      x_max = std::max(x_max, p.x());
-      z_min = std::min(z_min, p.z());
-    }
+    checkOption("--site-radius", o->site_radius, Bounds::positive(), "m");
     const double shear = o->wall_spines * s.microspines.capacity_mean;
-    const planner::FlatWallSites sites(
-        x_min - 1.0, x_max + 1.0, z_min - 0.5, wall_top, 0.01,
-        dynamics::GripCapacity::isotropic(shear, s.microspines.pull_off_fraction));
+    std::unique_ptr<planner::SiteSource> sites;
+    if (o->terrain.empty()) {
+      double x_min = 0.0, x_max = 0.0, z_min = 0.0;
+      for (const auto& p : s.formation.positions) {
+        x_min = std::min(x_min, p.x());
+        x_max = std::max(x_max, p.x());
+        z_min = std::min(z_min, p.z());
+      }
+      // Sites every 1 cm for the fixed gait (its hops land where it says), every 5 cm for the
+      // search (each expansion ranks every site within reach).
+      const double spacing = o->planner == "fixed-gait" ? 0.01 : 0.05;
+      sites = std::make_unique<planner::FlatWallSites>(
+          x_min - 1.0, x_max + 1.0, z_min - 0.5, wall_top, spacing,
+          dynamics::GripCapacity::isotropic(shear, s.microspines.pull_off_fraction));
+    } else {
+      auto t = std::make_shared<const terrain::Terrain>(
+          terrain::Terrain::load(o->terrain, s.microspines));
+      sites = std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.body.surface_gravity);
+    }
 
-    planner::FixedGaitOptions gait;
-    gait.hop_at_once = o->hop_at_once;
-    gait.hop_rise = o->hop_rise;
-    gait.stance.dynamic_catch = o->dynamic_catch;
     const bool tty = isatty(STDERR_FILENO) != 0;
     auto last = std::chrono::steady_clock::now();
     const auto t0 = last;
@@ -94,12 +113,42 @@ Runner addPlanCommand(CLI::App& app) {
                 << " of " << formatNumber(o->goal_height, 4) << " m" << (tty ? "   " : "\n")
                 << std::flush;
     };
-    const planner::PlanResult r = planner::planFixedGait(s, sites, o->goal_height, gait, progress);
+    planner::PlanResult r;
+    if (o->planner == "fixed-gait") {
+      planner::FixedGaitOptions gait;
+      gait.hop_at_once = o->hop_at_once;
+      gait.hop_rise = o->hop_rise;
+      gait.site_radius = o->site_radius;
+      gait.stance.dynamic_catch = o->dynamic_catch;
+      r = planner::planFixedGait(s, *sites, o->goal_height, gait, progress);
+    } else {
+      planner::SearchOptions so;
+      so.hop_at_once = o->hop_at_once;
+      so.stance.dynamic_catch = o->dynamic_catch;
+      so.objective = o->objective == "propellant" ? planner::SearchObjective{1.0, 0.0, 0.0}
+                     : o->objective == "time"     ? planner::SearchObjective{0.0, 1.0, 0.0}
+                                                  : planner::SearchObjective{0.0, 0.0, 1.0};
+      if (tty) std::cerr << "plan: tabulating hops (NLopt) ...";
+      dynamics::HopLimits limits;
+      limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+      const planner::HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
+      std::string why;
+      const auto start = planner::startStance(s, *sites, o->site_radius, why);
+      if (start.empty()) {
+        r.reason = why;
+      } else {
+        const planner::SearchResult found =
+            planner::searchStances(s, *sites, table, start, o->goal_height, so);
+        r = planner::planFromSearch(s, *sites, found, o->goal_height, "stance-search",
+                                    o->objective);
+      }
+    }
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     planner::Plan plan = r.plan;
     plan.objective = o->planner == "fixed-gait" ? "none (fixed gait)" : o->objective;
+    if (o->terrain.empty()) plan.wall_spines = o->wall_spines;  // for cliffhop simulate
 
     const nlohmann::ordered_json pj = planner::toJson(plan);
     if (!o->out.empty() && r.solved) {
@@ -116,9 +165,11 @@ Runner addPlanCommand(CLI::App& app) {
       printJson(j);
     } else {
       std::cout << "Plan (" << plan.planner << ") of " << s.formation.robots << " robots on "
-                << s.body.name << " to " << formatNumber(o->goal_height, 4) << " m on a flat wall, "
-                << formatNumber(o->wall_spines, 3) << " spines per grip (" << formatNumber(shear, 4)
-                << " N)\n";
+                << s.body.name << " to " << formatNumber(o->goal_height, 4) << " m on "
+                << (o->terrain.empty() ? "a flat wall, " + formatNumber(o->wall_spines, 3) +
+                                             " spines per grip (" + formatNumber(shear, 4) + " N)"
+                                       : o->terrain)
+                << "\n";
       if (!r.solved) std::cout << "  no route: " << r.reason << "\n";
       const auto& t = plan.totals;
       std::cout << "  hops " << plan.hops.size() << ", climbed "

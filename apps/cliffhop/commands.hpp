@@ -31,4 +31,7 @@ Runner addTerrainCommand(CLI::App& app);
 /// `cliffhop plan`: plan a climb, every hop optimised and every stance checked.
 Runner addPlanCommand(CLI::App& app);
 
+/// `cliffhop simulate`: the whole climb of a plan in 6-DOF, with grips that fail on demand.
+Runner addSimulateCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

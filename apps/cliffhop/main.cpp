@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add(addReachCommand(app));
   add(addBudgetCommand(app));
   add(addPlanCommand(app));
+  add(addSimulateCommand(app));
   add(addTerrainCommand(app));
 
   try {

@@ -103,6 +103,7 @@ nlohmann::ordered_json toJson(const Plan& p) {
   j["planner"] = p.planner;
   j["objective"] = p.objective;
   j["goal_height_m"] = p.goal_height;
+  if (p.wall_spines) j["wall_spines"] = *p.wall_spines;
   j["terrain"] =
       p.terrain_file.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(p.terrain_file);
   auto start = nlohmann::ordered_json::array();
@@ -158,6 +159,10 @@ Plan planFromJson(const nlohmann::json& j, const std::string& source) {
   p.planner = rd.text(j, "planner", "");
   p.objective = rd.text(j, "objective", "");
   p.goal_height = rd.number(j, "goal_height_m", "");
+  if (j.contains("wall_spines") && !j["wall_spines"].is_null()) {
+    p.wall_spines = rd.number(j, "wall_spines", "");
+    if (!(*p.wall_spines > 0.0)) rd.fail("wall_spines", "must be > 0 spines");
+  }
   const auto& terrain = rd.field(j, "terrain", "");
   if (!terrain.is_null()) {
     if (!terrain.is_string()) rd.fail("terrain", "must be a file name or null");

@@ -138,12 +138,14 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
         if (!site.usable) continue;
         const Eigen::Vector3d d = site.position - from;
         if (d.z() < o.min_rise) continue;
-        bool overlaps = false;  // cheap, so before the ranking: no site another robot is on
+        bool overlaps =
+            false;  // cheap, so before the ranking: robot centres as the checker has them
+        const Eigen::Vector3d centre = sites.robotCentre(t, s.robot.radius());
         for (int q = 0; q < n && !overlaps; ++q) {
           overlaps =
               q != r &&
-              (sites.site(stance[static_cast<std::size_t>(q)]).position - site.position).norm() <
-                  s.robot.diameter;
+              (sites.robotCentre(stance[static_cast<std::size_t>(q)], s.robot.radius()) - centre)
+                      .norm() < s.robot.diameter;
         }
         if (overlaps) continue;
         const auto c = costs.cost(d.z(), std::hypot(d.x(), d.y()), mass);

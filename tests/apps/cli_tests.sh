@@ -306,5 +306,61 @@ check "terrain import zero resolution exits 2" run 2 terrain import "$tmp/wall.x
 check "terrain import zero resolution message" has "'--resolution'" "$tmp/err"
 check "terrain bad clouds wrote nothing" test ! -e "$tmp/bad.bt" -a ! -e "$tmp/bad.sites"
 
+# cliffhop simulate: a plan's whole climb, a failed grip and its recovery, a fall, bad input.
+cat >"$tmp/gait.yaml" <<'EOF'
+name: gait-x
+tethers:
+  rest_length_m: 1.5
+  stiffness_n_m: 30
+  max_length_m: 3.0
+EOF
+check "simulate: plan to 2.5 m" run 0 plan --scenario "$tmp/gait.yaml" --goal-height 2.5 --out "$tmp/sim-plan.json"
+check "simulate plain" run 0 simulate "$tmp/sim-plan.json" --json --csv "$tmp/sim.csv"
+check "simulate json keys" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("succeeded", "height_m", "time_s", "propellant_used_kg", "peak_anchor_load_n",
+          "min_anchor_margin", "max_tether_extension_m", "landing_error_m", "failed_grips",
+          "hops_simulated"):
+    assert k in d, k
+assert d["succeeded"] and d["hops_simulated"] == 8 and d["failed_grips"] == [], d
+assert abs(d["height_m"] - d["planned_height_m"]) < 0.15, d
+assert all(abs(u - p) < 1e-6 * p for u, p in zip(d["propellant_used_kg"], d["propellant_planned_kg"])), d
+assert d["min_anchor_margin"] > 1 and d["landing_error_m"] < 0.15, d
+PY
+check "simulate csv header" has "t_s,r1_x_m,r1_y_m,r1_z_m" "$tmp/sim.csv"
+check "simulate csv centre" has "centre_z_m" "$tmp/sim.csv"
+check "simulate summary" run 0 simulate "$tmp/sim-plan.json"
+check "simulate summary says succeeded" has "succeeded" "$tmp/out"
+check "simulate fail-grip recovers" run 0 simulate "$tmp/sim-plan.json" --fail-grip robot=1,hop=2 --json
+check "simulate fail-grip json" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+f = d["failed_grips"]
+assert d["succeeded"] and len(f) == 1 and f[0]["robot"] == 1 and f[0]["hop"] == 2, d
+assert f[0]["recovered"] and f[0]["drop_m"] > 0.1 and d["extra_propellant_kg"] > 0 and d["extra_time_s"] > 1, d
+PY
+python3 - "$tmp/sim-plan.json" "$tmp/weak-plan.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["wall_spines"] = 10
+json.dump(d, open(sys.argv[2], "w"))
+PY
+check "simulate weak grips fall exits 3" run 3 simulate "$tmp/weak-plan.json" --fail-grip robot=1,hop=1 --json
+check "simulate fall reported" python3 -c "import json; d=json.load(open('$tmp/out')); assert not d['succeeded'] and d['let_go'] and 'falls' in d['reason'], d"
+check "simulate missing plan exits 2" run 2 simulate "$tmp/none.json"
+check "simulate missing plan message" has "none.json: no such plan file" "$tmp/err"
+echo '{"cliffhop_plan": 1, "planner": ' >"$tmp/corrupt-plan.json"
+check "simulate corrupt plan exits 2" run 2 simulate "$tmp/corrupt-plan.json"
+check "simulate corrupt plan message" has "is not valid JSON" "$tmp/err"
+check "simulate bad robot exits 2" run 2 simulate "$tmp/sim-plan.json" --fail-grip robot=7,hop=1
+check "simulate bad robot message" has "robot=7 does not exist" "$tmp/err"
+check "simulate bad robot names option" has "--fail-grip" "$tmp/err"
+check "simulate bad hop exits 2" run 2 simulate "$tmp/sim-plan.json" --fail-grip robot=1,hop=9
+check "simulate bad hop message" has "hop=9 does not exist: robot 1 has 2 hops" "$tmp/err"
+check "simulate malformed spec exits 2" run 2 simulate "$tmp/sim-plan.json" --fail-grip robot1
+check "simulate malformed spec message" has "must be robot=R,hop=H" "$tmp/err"
+check "simulate bad csv dir exits 2" run 2 simulate "$tmp/sim-plan.json" --csv "$tmp/no/dir/x.csv"
+check "simulate bad csv wrote nothing" test ! -e "$tmp/no/dir/x.csv"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

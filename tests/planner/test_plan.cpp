@@ -57,6 +57,21 @@ TEST(Plan, JsonRoundTrip) {
   EXPECT_EQ(toJson(q).dump(), j.dump());
 }
 
+TEST(Plan, JsonRoundTripOfTheWallGrip) {
+  Plan p = twoHopPlan();
+  EXPECT_FALSE(planFromJson(nlohmann::json::parse(toJson(p).dump()), "plan.json").wall_spines);
+  p.wall_spines = 30.0;
+  const auto j = toJson(p);
+  EXPECT_EQ(j["wall_spines"], 30.0);
+  const Plan q = planFromJson(nlohmann::json::parse(j.dump()), "plan.json");
+  ASSERT_TRUE(q.wall_spines);
+  EXPECT_EQ(*q.wall_spines, 30.0);
+  EXPECT_EQ(toJson(q).dump(), j.dump());
+  auto bad = nlohmann::json::parse(j.dump());
+  bad["wall_spines"] = -1;
+  EXPECT_THROW((void)planFromJson(bad, "plan.json"), InputError);
+}
+
 TEST(Plan, BadFieldsAreNamed) {
   auto j = nlohmann::json::parse(toJson(twoHopPlan()).dump());
   auto expectError = [](const nlohmann::json& bad, const std::string& key,

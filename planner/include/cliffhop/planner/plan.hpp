@@ -52,10 +52,15 @@ struct PlanTotals {
 /// A climb plan.
 struct Plan {
   Scenario scenario{};
-  std::string terrain_file;              ///< octree the plan was made on; empty: a flat wall
-  std::string planner;                   ///< name of the planner that made it
-  std::string objective;                 ///< propellant, time, risk or a mixture
-  double goal_height{0.0};               ///< asked-for height of every robot's grip [m]
+  std::string terrain_file;  ///< octree the plan was made on; empty: a flat wall
+  std::string planner;       ///< name of the planner that made it
+  std::string objective;     ///< propellant, time, risk or a mixture
+  double goal_height{0.0};   ///< asked-for height of every robot's grip [m]
+  /// Engaged spines of every grip on the flat wall (each holding microspines.capacity_mean):
+  /// a grip holds GripCapacity::isotropic(wall_spines * capacity_mean, pull_off_fraction).
+  /// Empty in plans made on a terrain, whose sites rate their own grips, and in plans written
+  /// before the field existed (JSON key "wall_spines", optional).
+  std::optional<double> wall_spines;
   std::vector<Eigen::Vector3d> start_W;  ///< robot centres at the start [m]
   std::vector<long> start_sites;         ///< their grip sites (-1 for none)
   std::vector<PlannedHop> hops;

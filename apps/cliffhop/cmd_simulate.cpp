@@ -1,0 +1,173 @@
+// `cliffhop simulate`: the whole climb of a plan in the inline integrator — every robot, the
+// tethers, the thrust profiles, gripping and releasing — with grips made to fail on demand.
+
+#include <unistd.h>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli.hpp"
+#include "cliffhop/core/atomic_file.hpp"
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/planner/climb_simulation.hpp"
+#include "cliffhop/planner/plan.hpp"
+#include "commands.hpp"
+
+namespace cliffhop::app {
+
+Runner addSimulateCommand(CLI::App& app) {
+  struct Options {
+    std::string plan_file;
+    std::vector<std::string> fail_grip;
+    std::string csv;
+    bool json{false};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Simulate the climb of a plan (from cliffhop plan --out) in 6-DOF: every robot, the "
+      "tethers, the thrust profiles, gripping and releasing. Reports whether it succeeded, the "
+      "height, propellant, landing errors, anchor loads and tether extensions. Exit code 3 "
+      "when the formation falls.");
+  sub->add_option("PLAN", o->plan_file, "plan file (JSON) written by cliffhop plan --out")
+      ->required();
+  sub->add_option("--fail-grip", o->fail_grip,
+                  "robot=R,hop=H: robot R slips on its H-th hop (1-based), hangs from the "
+                  "tethers and hops back (repeatable)");
+  sub->add_option("--csv", o->csv,
+                  "write every robot's position and the formation's centre over time (CSV)");
+  sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
+
+  return [o]() {
+    const planner::Plan plan = planner::loadPlan(o->plan_file);
+    planner::SimulationOptions so;
+    for (const std::string& spec : o->fail_grip) {
+      so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
+    }
+    planner::validateFailGrips(plan, so.fail_grips, "--fail-grip");
+    if (!o->csv.empty()) {
+      const auto dir = std::filesystem::absolute(o->csv).parent_path();
+      std::error_code ec;
+      if (!std::filesystem::is_directory(dir, ec)) {
+        throw InputError("cannot be written: directory '" + dir.string() + "' does not exist",
+                         "--csv", o->csv);
+      }
+    }
+
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    auto last = std::chrono::steady_clock::now();
+    const auto t0 = last;
+    so.progress = [&](double t, std::size_t hops) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(tty ? 200 : 2000)) return;
+      last = now;
+      std::cerr << (tty ? "\r" : "") << "simulate: " << hops << " of " << plan.hops.size()
+                << " hops, t = " << formatNumber(t, 5) << " s" << (tty ? "   " : "\n")
+                << std::flush;
+    };
+    const planner::ClimbSimulation sim = planner::simulateClimb(plan, so);
+    if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!o->csv.empty()) writeTextFileAtomically(o->csv, planner::samplesCsv(sim));
+
+    if (o->json) {
+      nlohmann::ordered_json j;
+      j["succeeded"] = sim.succeeded;
+      if (!sim.succeeded) j["reason"] = sim.message;
+      j["height_m"] = sim.height;
+      j["planned_height_m"] = sim.planned_height;
+      j["time_s"] = sim.time;
+      j["planned_time_s"] = sim.planned_time;
+      j["propellant_used_kg"] = sim.propellant_used;
+      j["propellant_planned_kg"] = sim.propellant_planned;
+      j["extra_propellant_kg"] = sim.extra_propellant;
+      j["extra_time_s"] = sim.extra_time;
+      j["landing_error_m"] = sim.landing_error_worst;
+      j["landing_error_mean_m"] = sim.landing_error_mean;
+      j["max_site_offset_m"] = sim.max_site_offset;
+      j["grip_capacity_n"] = sim.grip_capacity;
+      j["peak_anchor_load_n"] = sim.peak_anchor_load;
+      j["peak_anchor_load_per_robot_n"] = sim.peak_anchor_load_per_robot;
+      j["min_anchor_margin"] = sim.min_anchor_margin;
+      j["max_tether_extension_m"] = sim.max_tether_extension;
+      j["max_tether_length_m"] = sim.max_tether_length;
+      j["max_tether_tension_n"] = sim.max_tether_tension;
+      auto fails = nlohmann::ordered_json::array();
+      for (const auto& f : sim.failed_grips) {
+        fails.push_back({{"robot", f.robot},
+                         {"hop", f.hop},
+                         {"time_s", f.time},
+                         {"drop_m", f.drop},
+                         {"lowest_z_m", f.lowest_z},
+                         {"recovered", f.recovered},
+                         {"recovery_start_s", f.recovery_start},
+                         {"recovered_time_s", f.recovered_time},
+                         {"recovery_propellant_kg", f.recovery_propellant}});
+      }
+      j["failed_grips"] = fails;
+      auto let_go = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < sim.let_go.size(); ++k) {
+        let_go.push_back({{"robot", sim.let_go[k]}, {"time_s", sim.let_go_times[k]}});
+      }
+      j["let_go"] = let_go;
+      j["hops_simulated"] = sim.hops_simulated;
+      j["recovery_hops"] = sim.recovery_hops;
+      j["integrator_steps"] = sim.steps;
+      j["wall_time_s"] = seconds;
+      if (!o->csv.empty()) j["csv_file"] = o->csv;
+      printJson(j);
+    } else {
+      std::cout << "Simulation of " << o->plan_file << ": " << plan.hops.size() << " hops of "
+                << plan.scenario.formation.robots << " robots on " << plan.scenario.body.name
+                << "\n";
+      std::cout << "  " << (sim.succeeded ? "succeeded" : "FAILED: " + sim.message) << "\n";
+      std::cout << "  height " << formatNumber(sim.height, 5) << " m (planned "
+                << formatNumber(sim.planned_height, 5) << "), time " << formatNumber(sim.time, 5)
+                << " s (planned " << formatNumber(sim.planned_time, 5) << "), "
+                << sim.hops_simulated << " hops + " << sim.recovery_hops << " recoveries\n";
+      std::cout << "  landing error worst " << formatNumber(sim.landing_error_worst * 1000.0, 4)
+                << " mm, mean " << formatNumber(sim.landing_error_mean * 1000.0, 4) << " mm\n";
+      std::cout << "  peak anchor load " << formatNumber(sim.peak_anchor_load, 4) << " N of "
+                << formatNumber(sim.grip_capacity, 4) << " N, min margin "
+                << formatNumber(sim.min_anchor_margin, 4) << "; tethers: max extension "
+                << formatNumber(sim.max_tether_extension, 4) << " m, max tension "
+                << formatNumber(sim.max_tether_tension, 4) << " N\n";
+      for (const auto& f : sim.failed_grips) {
+        std::cout << "  robot " << f.robot << " slipped on its hop " << f.hop << " at "
+                  << formatNumber(f.time, 5) << " s, hung " << formatNumber(f.drop, 4)
+                  << " m below its site, "
+                  << (f.recovered
+                          ? "gripped again at " + formatNumber(f.recovered_time, 5) + " s on " +
+                                formatNumber(f.recovery_propellant * 1000.0, 4) + " g"
+                          : std::string("never gripped again"))
+                  << "\n";
+      }
+      for (std::size_t k = 0; k < sim.let_go.size(); ++k) {
+        std::cout << "  robot " << sim.let_go[k] << "'s anchor let go at "
+                  << formatNumber(sim.let_go_times[k], 5) << " s\n";
+      }
+      if (!sim.failed_grips.empty()) {
+        std::cout << "  extra: " << formatNumber(sim.extra_propellant * 1000.0, 4) << " g, "
+                  << formatNumber(sim.extra_time, 4) << " s\n";
+      }
+      Table tab({"robot", "propellant used [g]", "planned [g]"});
+      for (std::size_t k = 0; k < sim.propellant_used.size(); ++k) {
+        tab.add({std::to_string(k + 1), formatNumber(sim.propellant_used[k] * 1000.0, 6),
+                 k < sim.propellant_planned.size()
+                     ? formatNumber(sim.propellant_planned[k] * 1000.0, 6)
+                     : std::string("-")});
+      }
+      tab.print(std::cout);
+      std::cout << "  (" << sim.steps << " integrator steps, " << formatNumber(seconds, 3)
+                << " s)\n";
+      std::cout.flush();
+      if (!o->csv.empty()) std::cerr << "wrote " << o->csv << "\n";
+    }
+    return sim.succeeded ? int{kExitOk} : int{kExitInfeasible};
+  };
+}
+
+}  // namespace cliffhop::app

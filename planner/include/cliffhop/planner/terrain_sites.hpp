@@ -1,0 +1,37 @@
+#pragma once
+/// \file terrain_sites.hpp
+/// A terrain of the terrain module (a generated cliff or a scan) as the planner's site source:
+/// its rated grip sites, its site index and its height-field clearance.
+
+#include <memory>
+
+#include "cliffhop/planner/site_source.hpp"
+#include "cliffhop/terrain/terrain.hpp"
+
+namespace cliffhop::planner {
+
+/// Grip sites of a terrain::Terrain.
+///
+/// A site's grip is its design capacities in the wall frame: shear_capacity along the wall in
+/// any direction and pull_off_capacity out of it (GripCapacity::isotropic's form; a site's own
+/// slope is in its rating, not rotated into the statics). The probability that a robot of
+/// mass \p robot_mass grips a site is that of its holding force exceeding the robot's weight,
+/// from the site's mean and spread of holding force (normal approximation).
+class TerrainSites final : public SiteSource {
+ public:
+  TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, double robot_mass, double gravity);
+
+  [[nodiscard]] std::size_t size() const override { return sites_.size(); }
+  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
+  void near(const Eigen::Vector3d& p, double radius,
+            std::vector<std::uint32_t>& out) const override;
+  [[nodiscard]] std::optional<dynamics::ClearanceQuery> clearance() const override;
+
+  [[nodiscard]] const terrain::Terrain& terrain() const { return *terrain_; }
+
+ private:
+  std::shared_ptr<const terrain::Terrain> terrain_;
+  std::vector<PlannerSite> sites_;
+};
+
+}  // namespace cliffhop::planner

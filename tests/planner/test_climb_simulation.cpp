@@ -1,0 +1,172 @@
+#include "cliffhop/planner/climb_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/planner/fixed_gait.hpp"
+
+namespace cliffhop::planner {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Tethers long and soft enough for the paper's 1.27 m hops in its 1.5 m square (as
+// test_fixed_gait.cpp).
+Scenario gaitScenario() {
+  Scenario s = defaultScenario();
+  s.tethers.rest_length = 1.5;
+  s.tethers.stiffness = 30.0;
+  s.tethers.max_length = 3.0;
+  return s;
+}
+
+// The fixed gait to 2.5 m on a flat wall of 30 spines a grip (8 hops, 12 s), made once.
+const Plan& shortPlan() {
+  static const Plan plan = [] {
+    const Scenario s = gaitScenario();
+    const double spines = 30.0;
+    const FlatWallSites sites(
+        -0.5, 2.0, -0.2, 6.0, 0.01,
+        dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
+                                          s.microspines.pull_off_fraction));
+    PlanResult r = planFixedGait(s, sites, 2.5);
+    EXPECT_TRUE(r.solved) << r.reason;
+    r.plan.wall_spines = spines;
+    return r.plan;
+  }();
+  return plan;
+}
+
+const ClimbSimulation& plainRun() {
+  static const ClimbSimulation sim = simulateClimb(shortPlan());
+  return sim;
+}
+
+TEST(ClimbSimulation, ThePlanClimbsAsPlanned) {
+  const Plan& plan = shortPlan();
+  const ClimbSimulation& sim = plainRun();
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  EXPECT_EQ(sim.hops_simulated, plan.hops.size());
+  EXPECT_EQ(sim.recovery_hops, 0u);
+  EXPECT_TRUE(sim.failed_grips.empty());
+  EXPECT_TRUE(sim.let_go.empty());
+  // The hops were optimised without the tethers, which pull on a robot in flight: a top
+  // robot's tether goes taut near the end of its hop (< 3 N) and it lands about 10 cm short,
+  // the others within millimetres to centimetres (with tethers slack all the way the replay's
+  // 1 mm). Heights follow the plan's to that.
+  EXPECT_LT(sim.landing_error_worst, 0.15);
+  EXPECT_LT(sim.landing_error_mean, 0.03);
+  EXPECT_LT(sim.max_site_offset, 0.2);
+  EXPECT_NEAR(sim.height, plan.totals.height_climbed, 0.15);
+  EXPECT_NEAR(sim.time, plan.totals.time, 1e-9);
+  EXPECT_DOUBLE_EQ(sim.extra_time, 0.0);
+  // The engine burns what the profile commands: dm/dt = -|T| / (Isp g0) integrated to the
+  // integrator's tolerance (1e-8 relative on a 3 kg mass), against the plan's propellant from
+  // the same profile. Only clamping (an empty tank) could differ, and it does not happen.
+  ASSERT_EQ(sim.propellant_used.size(), 4u);
+  for (std::size_t r = 0; r < 4; ++r) {
+    EXPECT_NEAR(sim.propellant_used[r], plan.totals.propellant_used[r],
+                1e-6 * plan.totals.propellant_used[r])
+        << "robot " << r + 1;
+  }
+  EXPECT_DOUBLE_EQ(sim.extra_propellant, 0.0);
+  // Loads: the grips hold with margin, the tethers stay short of their stop.
+  EXPECT_GT(sim.min_anchor_margin, 1.0);
+  EXPECT_LT(sim.peak_anchor_load, sim.grip_capacity);
+  EXPECT_LT(sim.max_tether_length, plan.scenario.tethers.max_length);
+  EXPECT_GT(sim.max_tether_tension, 0.0);
+  // The trajectory is sampled over the whole climb.
+  ASSERT_FALSE(sim.samples.empty());
+  EXPECT_NEAR(sim.samples.back().t, sim.time, 1e-9);
+}
+
+TEST(ClimbSimulation, AnchorsAtRestCarryTheFormationsWeight) {
+  const ClimbSimulation& sim = plainRun();
+  double up = 0.0;
+  for (const auto& f : sim.start_contact_forces) up += f.z();
+  const double weight = 4 * 3.0 * 3.71;
+  EXPECT_NEAR(sim.start_weight, weight, 1e-9);
+  EXPECT_NEAR(up, weight, 1e-6);
+}
+
+TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
+  SimulationOptions o;
+  o.fail_grips = {{1, 2}};
+  const ClimbSimulation sim = simulateClimb(shortPlan(), o);
+  const ClimbSimulation& plain = plainRun();
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  ASSERT_EQ(sim.failed_grips.size(), 1u);
+  const FailedGripEvent& ev = sim.failed_grips.front();
+  EXPECT_EQ(ev.robot, 1);
+  EXPECT_EQ(ev.hop, 2);
+  EXPECT_TRUE(ev.recovered);
+  EXPECT_GT(ev.drop, 0.1);  // it hung well below its site (Fig. 11)
+  EXPECT_GT(ev.recovered_time, ev.recovery_start);
+  EXPECT_EQ(sim.recovery_hops, 1u);
+  EXPECT_TRUE(sim.let_go.empty());  // the others held it
+  // Robot 1's z drops after the slip, then comes back.
+  double z_min = 1e9;
+  for (const auto& s : sim.samples) {
+    if (s.t > ev.time && s.t < ev.recovery_start) z_min = std::min(z_min, s.robots[0].z());
+  }
+  EXPECT_LT(z_min, 1.5 + 2 * 1.27 - 0.1);
+  EXPECT_LE(ev.lowest_z, z_min + 0.05);
+  EXPECT_NEAR(sim.height, plain.height, 0.15);
+  EXPECT_GT(sim.extra_propellant, 0.0);
+  EXPECT_GT(sim.propellant_used[0], plain.propellant_used[0]);
+  EXPECT_NEAR(sim.propellant_used[1], plain.propellant_used[1], 1e-9);
+  EXPECT_GT(sim.time, plain.time + 1.0);
+  EXPECT_NEAR(sim.time - plain.time, sim.extra_time, 1e-6);
+}
+
+TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {
+  Plan plan = shortPlan();
+  // 15 N a grip: each anchor holds itself and the pull of a hopping robot's tether, not the
+  // snatch of a falling one.
+  plan.wall_spines = 10.0;
+  const ClimbSimulation plain = simulateClimb(plan);
+  EXPECT_TRUE(plain.succeeded) << plain.message;
+  SimulationOptions o;
+  o.fail_grips = {{1, 1}};
+  const ClimbSimulation sim = simulateClimb(plan, o);
+  EXPECT_FALSE(sim.succeeded);
+  EXPECT_FALSE(sim.let_go.empty());
+  EXPECT_EQ(sim.let_go.size(), sim.let_go_times.size());
+  EXPECT_GE(sim.let_go_times.front(), sim.failed_grips.front().time);
+  EXPECT_THAT(sim.message, HasSubstr("falls"));
+}
+
+TEST(ClimbSimulation, FailGripSpecsAreChecked) {
+  const FailGrip f = parseFailGrip("robot=2,hop=3");
+  EXPECT_EQ(f.robot, 2);
+  EXPECT_EQ(f.hop, 3);
+  EXPECT_EQ(parseFailGrip("hop=1,robot=4").robot, 4);
+  EXPECT_THROW((void)parseFailGrip("robot=2"), InputError);
+  EXPECT_THROW((void)parseFailGrip("robot=x,hop=1"), InputError);
+  EXPECT_THROW((void)parseFailGrip("robot=1,hop=1,foo=2"), InputError);
+  try {
+    validateFailGrips(shortPlan(), {{5, 1}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--fail-grip");
+    EXPECT_THAT(e.detail(), HasSubstr("robot=5 does not exist"));
+  }
+  EXPECT_THROW(validateFailGrips(shortPlan(), {{1, 3}}), InputError);  // robot 1 has 2 hops
+  EXPECT_NO_THROW(validateFailGrips(shortPlan(), {{1, 2}}));
+}
+
+TEST(ClimbSimulation, CsvHasEveryRobotAndTheCentre) {
+  const std::string csv = samplesCsv(plainRun());
+  EXPECT_THAT(csv.substr(0, csv.find('\n')),
+              ::testing::StartsWith("t_s,r1_x_m,r1_y_m,r1_z_m,r2_x_m"));
+  EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("centre_z_m"));
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
+            plainRun().samples.size() + 1);
+}
+
+}  // namespace
+}  // namespace cliffhop::planner
