@@ -703,7 +703,8 @@ HopSolution HopCollocation::decode(const Eigen::VectorXd& x) const {
     for (int k = 0; k <= p.intervals; ++k) {
       HopNode n;
       const int s = stateVar(p.first_node + k);
-      n.t = t0 + T * k / p.intervals;
+      // The last node of a phase is exactly the first of the next: times never step back.
+      n.t = k == p.intervals ? t0 + T : t0 + T * k / p.intervals;
       n.p_W = req_.start_W + L_ * x.segment<3>(s);
       n.v_W = V_ * x.segment<3>(s + 3);
       n.mass = M_ * x(s + 6);

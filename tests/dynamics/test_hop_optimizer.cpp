@@ -46,6 +46,8 @@ TEST(HopOptimizer, NeverBelowTheImpulsiveBound) {
     EXPECT_LE(s.touchdown_speed, req.limits.touchdown_speed_max + 1e-6);
     EXPECT_LE(s.nodes.back().v_W.z(), 1e-9);
     EXPECT_NEAR((s.nodes.back().p_W - target).norm(), 0.0, 1e-6);
+    // Node times never step back, not even by rounding at a phase switch (plan files reject it).
+    for (std::size_t k = 1; k < s.nodes.size(); ++k) EXPECT_GE(s.nodes[k].t, s.nodes[k - 1].t) << k;
   }
 }
 
