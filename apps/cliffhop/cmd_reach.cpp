@@ -67,6 +67,7 @@ Runner addReachCommand(CLI::App& app) {
       bodies.assign(dynamics::knownBodies().begin(), dynamics::knownBodies().end());
     }
     std::vector<dynamics::VerticalReach> results;
+    results.reserve(bodies.size());
     for (const auto& b : bodies) {
       results.push_back(
           dynamics::verticalReach(s.robot, dynamics::GravityField::of(b), o->propellant));

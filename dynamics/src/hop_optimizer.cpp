@@ -74,7 +74,7 @@ HopSolution precheckHop(const HopRequest& request, std::string solver) {
 }
 
 HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
-  const HopSolution sol = precheckHop(request, "ipopt");
+  HopSolution sol = precheckHop(request, "ipopt");
   if (!sol.reason.empty()) return sol;
   HopCollocation nlp(request, options.mesh);
   NlpResult r = solveWithIpopt(nlp, options.ipopt);

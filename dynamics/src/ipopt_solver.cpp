@@ -246,7 +246,11 @@ NlpResult solveWithIpopt(const Nlp& nlp, const IpoptSettings& settings) {
     }
     if (!set) {
       r.status = NlpStatus::kFailed;
-      r.message = "Ipopt option '" + name + "' = '" + value + "' is unknown or invalid";
+      r.message = "Ipopt option '";
+      r.message += name;
+      r.message += "' = '";
+      r.message += value;
+      r.message += "' is unknown or invalid";
       return r;
     }
   }

@@ -242,7 +242,7 @@ CatchResult simulateCatch(const TetherNetwork& net, RobotMask falling, double ro
       z_lo = std::min(z_lo, s.z());
       z_hi = std::max(z_hi, s.z());
     }
-    const double free_nodes = static_cast<double>(sys.size() / 6);
+    const double free_nodes = static_cast<double>(sys.size()) / 6.0;  // 6 states per free node
     const double h = (z_hi - z_lo) + p.max_length * free_nodes;
     t_end = std::sqrt(2.0 * h / gravity) + 3.0 * 2.0 * kPi * std::sqrt(robot_mass / p.stiffness);
   }

@@ -213,7 +213,6 @@ class Climb {
   double min_util_inv_{0.0};
   double landing_sum_{0.0};
   std::size_t landings_{0};
-  bool failed_{false};
   ClimbSimulation out_;
 };
 
@@ -699,7 +698,12 @@ FailGrip parseFailGrip(const std::string& spec, const std::string& option) {
       f.hop = parseInt(value, spec, option, "hop");
       hop = true;
     } else {
-      throw InputError("'" + spec + "': unknown key '" + key + "' (robot=R,hop=H)", option);
+      std::string what = "'";
+      what += spec;
+      what += "': unknown key '";
+      what += key;
+      what += "' (robot=R,hop=H)";
+      throw InputError(what, option);
     }
   }
   if (!robot || !hop) throw InputError("'" + spec + "' must be robot=R,hop=H", option);
