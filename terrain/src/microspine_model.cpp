@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "cliffhop/core/random.hpp"
 #include "cliffhop/core/check_fields.hpp"
+#include "cliffhop/core/random.hpp"
 
 namespace cliffhop::terrain {
 

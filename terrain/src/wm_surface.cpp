@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "cliffhop/core/check_fields.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/random.hpp"
-#include "cliffhop/core/check_fields.hpp"
 
 namespace cliffhop::terrain {
 

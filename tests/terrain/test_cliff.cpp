@@ -93,7 +93,8 @@ TEST(Cliff, OverhangsAreWeakAndSlabsUnusable) {
   p.slope_deg = 150.0;  // 60 deg beyond vertical: a roof
   const Terrain roof = generateCliff(p);
   for (const auto& g : roof.sites()) {
-    EXPECT_FALSE(g.usable) << g.position.transpose() << " n " << g.normal.transpose() << " w " << g.weight_capacity << " s " << g.shear_capacity;
+    EXPECT_FALSE(g.usable) << g.position.transpose() << " n " << g.normal.transpose() << " w "
+                           << g.weight_capacity << " s " << g.shear_capacity;
   }
   p.slope_deg = 90.0;
   const Terrain wall = generateCliff(p);

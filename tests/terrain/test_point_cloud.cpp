@@ -78,10 +78,10 @@ TEST(PointCloud, ReadsAsciiPly) {
   const auto p = parsePly(ply, "a.ply");
   ASSERT_EQ(p.size(), 2U);
   EXPECT_EQ(p[1], Eigen::Vector3d(4, 5, 6));
-  EXPECT_NE(
-      messageOf([&] { (void)parsePly(ply.substr(0, ply.size() - 10), "a.ply"); })
-          .find("ends after 1 of 2 vertices"),
-      std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              (void)parsePly(ply.substr(0, ply.size() - 10), "a.ply");
+            }).find("ends after 1 of 2 vertices"),
+            std::string::npos);
 }
 
 TEST(PointCloud, ReadsBinaryPlyOfFloatsAndDoubles) {
