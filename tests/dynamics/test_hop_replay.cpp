@@ -2,17 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "hop_test_support.hpp"
+
 #include "cliffhop/dynamics/hop_optimizer.hpp"
 
 namespace cliffhop::dynamics {
 namespace {
 
-HopRequest marsHop(const Eigen::Vector3d& target) {
-  HopRequest r;
-  r.start_W = Eigen::Vector3d(0, r.robot.radius(), 0);
-  r.target_W = target;
-  return r;
-}
+using test::marsHop;
 
 TEST(HopReplay, StraightUpLandsOnTheTargetWithThePlannedPropellant) {
   const HopRequest req = marsHop({0, 0.15, 1.27});
