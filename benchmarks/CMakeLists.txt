@@ -16,3 +16,14 @@ cliffhop_add_benchmark(NAME bench_terrain_physics SOURCES bench_terrain_physics.
 cliffhop_add_benchmark(NAME bench_terrain SOURCES bench_terrain.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_hop SOURCES bench_hop.cpp LIBS cliffhop::dynamics)
 cliffhop_add_benchmark(NAME bench_simulate SOURCES bench_simulate.cpp LIBS cliffhop::planner)
+cliffhop_add_benchmark(NAME bench_planners SOURCES bench_planners.cpp LIBS cliffhop::planner)
+
+# The planners' ompl::tools::Benchmark logs load in Planner Arena (ompl_benchmark_statistics,
+# Debian's ompl-demos, which scripts/install-deps installs).
+find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
+if(OMPL_BENCHMARK_STATISTICS)
+  add_test(NAME planner_arena
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_planner_arena.sh $<TARGET_FILE:bench_planners>
+            ${CMAKE_CURRENT_BINARY_DIR}/planner-arena-test)
+  set_tests_properties(planner_arena PROPERTIES TIMEOUT 300)
+endif()

@@ -14,6 +14,14 @@ cliffhop_add_module(NAME planner
     src/fixed_gait.cpp src/exact_hop.cpp
     src/climb_simulation.cpp
     src/stance_search.cpp
+    src/climb_problem.cpp
+    src/ompl/stance_state_space.cpp
+    src/ompl/hop_control.cpp
+    src/ompl/climb_validity.cpp
+    src/ompl/climb_objectives.cpp
+    src/ompl/stance_goal.cpp
+    src/ompl/stance_search_planner.cpp
+    src/ompl/climb_setup.cpp
     src/terrain_sites.cpp
-  PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json
+  PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json cliffhop_ext::ompl
   PRIVATE_DEPS yaml-cpp Threads::Threads)

@@ -33,6 +33,10 @@ Runner addPlanCommand(CLI::App& app) {
     std::string out;
     std::string terrain;
     double site_radius{0.35};
+    std::vector<double> weights;
+    double time_limit{0.0};
+    double horizon{4.0};
+    double heuristic_weight{3.0};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -47,9 +51,12 @@ Runner addPlanCommand(CLI::App& app) {
                   "height every robot must reach above the start [m]")
       ->capture_default_str();
   sub->add_option("--planner", o->planner,
-                  "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up) "
-                  "or stance-search (weighted A* over grip-site stances, minimising --objective)")
-      ->check(CLI::IsMember({"fixed-gait", "stance-search"}))
+                  "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up), "
+                  "stance-search (ours: weighted A* over grip-site stances in segments of "
+                  "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
+                  "control planners on the same problem, a hop being a control: rrt, kpiece, "
+                  "sst, est, pdst (they sample hops; expect them to reach a few metres)")
+      ->check(CLI::IsMember({"fixed-gait", "stance-search", "rrt", "kpiece", "sst", "est", "pdst"}))
       ->capture_default_str();
   sub->add_option("--terrain", o->terrain,
                   "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
@@ -58,8 +65,25 @@ Runner addPlanCommand(CLI::App& app) {
                   "how far from its ideal point (and from its start) a robot may grip [m]")
       ->capture_default_str();
   sub->add_option("--objective", o->objective,
-                  "what the search minimises: propellant, time or risk")
-      ->check(CLI::IsMember({"propellant", "time", "risk"}))
+                  "what the search minimises (an OMPL optimization objective): propellant [kg], "
+                  "time [s], risk (sum over hops of -log P(grip holds)), or weighted (--weights)")
+      ->check(CLI::IsMember({"propellant", "time", "risk", "weighted"}))
+      ->capture_default_str();
+  sub->add_option("--weights", o->weights,
+                  "weights of propellant [1/kg], time [1/s] and risk [-] for --objective "
+                  "weighted, e.g. --weights 1,0.001,0.01")
+      ->delimiter(',')
+      ->expected(3);
+  sub->add_option("--time-limit", o->time_limit,
+                  "stop the search after this long [s] (default: none for stance-search, 10 s "
+                  "for OMPL's planners)");
+  sub->add_option("--horizon", o->horizon,
+                  "stance-search: progress each committed segment makes [m]; 0 searches the "
+                  "whole climb at once")
+      ->capture_default_str();
+  sub->add_option("--heuristic-weight", o->heuristic_weight,
+                  "stance-search: w of weighted A* (a segment costs at most w times the best; "
+                  "1 is optimal within its moves)")
       ->capture_default_str();
   sub->add_option("--hop-at-once", o->hop_at_once, "robots hopping at the same time")
       ->capture_default_str();
@@ -123,11 +147,30 @@ Runner addPlanCommand(CLI::App& app) {
       r = planner::planFixedGait(s, *sites, o->goal_height, gait, progress);
     } else {
       planner::SearchOptions so;
+      so.planner = o->planner;
       so.hop_at_once = o->hop_at_once;
       so.stance.dynamic_catch = o->dynamic_catch;
-      so.objective = o->objective == "propellant" ? planner::SearchObjective{1.0, 0.0, 0.0}
-                     : o->objective == "time"     ? planner::SearchObjective{0.0, 1.0, 0.0}
-                                                  : planner::SearchObjective{0.0, 0.0, 1.0};
+      checkOption("--time-limit", o->time_limit, Bounds::nonNegative(), "s");
+      checkOption("--horizon", o->horizon, Bounds::nonNegative(), "m");
+      checkOption("--heuristic-weight", o->heuristic_weight, Bounds::closed(1.0, 1e6), "");
+      so.time_limit = o->time_limit;
+      so.horizon = o->horizon;
+      so.heuristic_weight = o->heuristic_weight;
+      if (o->objective == "weighted") {
+        if (o->weights.size() != 3) {
+          throw InputError("--objective weighted needs --weights P,T,R (three numbers)",
+                           "--weights");
+        }
+        for (double w : o->weights) checkOption("--weights", w, Bounds::nonNegative(), "");
+        so.objective = planner::SearchObjective{o->weights[0], o->weights[1], o->weights[2]};
+      } else if (!o->weights.empty()) {
+        throw InputError("--weights needs --objective weighted, got --objective " + o->objective,
+                         "--weights");
+      } else {
+        so.objective = o->objective == "propellant" ? planner::SearchObjective{1.0, 0.0, 0.0}
+                       : o->objective == "time"     ? planner::SearchObjective{0.0, 1.0, 0.0}
+                                                    : planner::SearchObjective{0.0, 0.0, 1.0};
+      }
       if (tty) std::cerr << "plan: tabulating hops (NLopt) ...";
       dynamics::HopLimits limits;
       limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
@@ -139,8 +182,7 @@ Runner addPlanCommand(CLI::App& app) {
       } else {
         const planner::SearchResult found =
             planner::searchStances(s, *sites, table, start, o->goal_height, so);
-        r = planner::planFromSearch(s, *sites, found, o->goal_height, "stance-search",
-                                    o->objective);
+        r = planner::planFromSearch(s, *sites, found, o->goal_height, o->planner, o->objective);
       }
     }
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
@@ -149,6 +191,7 @@ Runner addPlanCommand(CLI::App& app) {
     planner::Plan plan = r.plan;
     plan.objective = o->planner == "fixed-gait" ? "none (fixed gait)" : o->objective;
     if (o->terrain.empty()) plan.wall_spines = o->wall_spines;  // for cliffhop simulate
+    if (!o->terrain.empty()) plan.terrain_file = o->terrain;    // the replay draws it
 
     const nlohmann::ordered_json pj = planner::toJson(plan);
     if (!o->out.empty() && r.solved) {

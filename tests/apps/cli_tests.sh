@@ -362,5 +362,21 @@ check "simulate malformed spec message" has "must be robot=R,hop=H" "$tmp/err"
 check "simulate bad csv dir exits 2" run 2 simulate "$tmp/sim-plan.json" --csv "$tmp/no/dir/x.csv"
 check "simulate bad csv wrote nothing" test ! -e "$tmp/no/dir/x.csv"
 
+# The planners on OMPL: our stance search, OMPL's control planners, the objectives.
+check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json
+check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['solved'] and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
+check "plan rrt (OMPL) json" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --json
+check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['solved'] and d['planner']=='rrt'"
+check "plan weighted objective" run 0 plan --planner stance-search --objective weighted --weights 1,0.001,0.01 --goal-height 1.5
+check "plan two at once" run 0 plan --planner stance-search --hop-at-once 2 --goal-height 1.5
+check "plan weighted without weights exits 2" run 2 plan --planner stance-search --objective weighted
+check "plan weighted without weights message" has "--weights" "$tmp/err"
+check "plan weights without weighted exits 2" run 2 plan --planner stance-search --weights 1,2,3
+check "plan bad heuristic weight exits 2" run 2 plan --planner stance-search --heuristic-weight 0.5
+check "plan bad heuristic weight named" has "--heuristic-weight" "$tmp/err"
+check "plan unknown planner exits 2" run 2 plan --planner prm
+check "plan stuck says where" run 3 plan --planner stance-search --goal-height 3 --wall-height 2
+check "plan stuck message" has "stuck at height" "$tmp/out"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -67,18 +67,24 @@ TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {
   // Plain A* (weight 1) is optimal within its moves: each objective wins on its own measure.
   SearchOptions prop;
   prop.heuristic_weight = 1.0;
+  prop.max_expansions = 300000;
   SearchOptions time = prop;
   time.objective = SearchObjective{0.0, 1.0, 0.0};
   const SearchResult a = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, prop);
   const SearchResult b = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, time);
-  ASSERT_TRUE(a.solved && b.solved);
+  ASSERT_TRUE(a.solved) << a.reason << " after " << a.expansions;
+  ASSERT_TRUE(b.solved) << b.reason;
   double ta = 0.0, tb = 0.0;
-  for (const auto& s : a.path) ta += s.cost.flight_time;
-  for (const auto& s : b.path) tb += s.cost.flight_time;
+  for (const auto& s : a.path)
+    for (const auto& c : s.costs) ta += c.flight_time;
+  for (const auto& s : b.path)
+    for (const auto& c : s.costs) tb += c.flight_time;
   EXPECT_LE(tb, ta * (1 + 1e-9));
   double pa = 0.0, pb = 0.0;
-  for (const auto& s : a.path) pa += s.cost.propellant;
-  for (const auto& s : b.path) pb += s.cost.propellant;
+  for (const auto& s : a.path)
+    for (const auto& c : s.costs) pa += c.propellant;
+  for (const auto& s : b.path)
+    for (const auto& c : s.costs) pb += c.propellant;
   EXPECT_LE(pa, pb * (1 + 1e-9));
 }
 
@@ -89,7 +95,7 @@ TEST(StanceSearch, SaysWhereItGotStuck) {
       searchStances(w.scenario, w.sites, marsTable(), w.start, 20.0, SearchOptions{});
   EXPECT_FALSE(r.solved);
   EXPECT_THAT(r.reason, HasSubstr("stuck at height"));
-  EXPECT_GT(r.best_height, 10.0);
+  EXPECT_GT(r.best_height, 10.0) << r.reason;
 }
 
 }  // namespace

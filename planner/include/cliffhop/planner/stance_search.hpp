@@ -1,16 +1,19 @@
 #pragma once
 /// \file stance_search.hpp
-/// Informed search over the stance graph (Bretl): a node is an assignment of grip sites to the
-/// robots, an edge a hop of one robot (or n together) to a usable site within reach that keeps
-/// the stance valid. Weighted A* with an admissible heuristic — the height each robot still has
-/// to climb times the least cost per metre of the hop table — reaches climbs of hundreds of
-/// hops, where blind sampling does not. The OMPL planner class (stance_planner.hpp) runs it.
+/// Search over the stance graph (Bretl): a node is an assignment of grip sites to the robots,
+/// an edge a hop of one robot (or n together) to a usable site within reach that keeps the
+/// stance valid. The climb is set up for OMPL (ompl/climb_setup.hpp) and solved by the planner
+/// named in the options: our weighted-A* stance search (ompl/stance_search_planner.hpp), whose
+/// admissible heuristic — the distance each robot still has to go times the least cost per
+/// metre of the hop table — reaches climbs of hundreds of hops, or one of OMPL's control
+/// planners, which sample hops and do not.
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/hop_cost_model.hpp"
 #include "cliffhop/planner/scenario.hpp"
@@ -19,60 +22,60 @@
 
 namespace cliffhop::planner {
 
-/// What the search minimises; the weights of a mixture (all three may be non-zero).
-struct SearchObjective {
-  double propellant{1.0};  ///< weight of propellant [1/kg]
-  double time{0.0};        ///< weight of time [1/s]
-  double risk{0.0};        ///< weight of risk: -log P(the grip holds), summed over hops [-]
-  /// Cost of one hop of \p cost landing on a site gripped with probability \p p_grip.
-  [[nodiscard]] double of(const HopCost& cost, double p_grip) const;
-};
-
 /// Options of the search.
 struct SearchOptions {
   SearchObjective objective{};
-  double heuristic_weight{3.0};  ///< w of weighted A*: the plan costs at most w times the best
+  /// The planner: "stance-search" (ours, weighted A* in receding-horizon segments) or one of
+  /// OMPL's control planners "rrt", "kpiece", "sst", "est", "pdst" (ompl/climb_setup.hpp).
+  std::string planner{"stance-search"};
+  double time_limit{0.0};  ///< give up after this long [s]; 0: 1e6 s for stance-search, 10 s else
+  double heuristic_weight{3.0};  ///< w of weighted A*: a segment costs at most w times the best
+  double horizon{4.0};           ///< progress per committed segment [m]; 0: all at once
   double reach{1.8};             ///< farthest hop considered [m]
-  double min_rise{0.3};          ///< shortest rise a hop must gain [m] (no sideways shuffles)
+  double min_rise{0.3};          ///< least progress a hop must make [m] (no sideways shuffles)
   int candidates_per_robot{8};   ///< sites tried per robot and expansion, best first
-  /// Only the lowest robots of a stance may hop (a climbing formation keeps together, and the
-  /// search stays narrow enough for climbs of hundreds of hops).
+  /// Only the robots farthest from the goal may hop (a climbing formation keeps together, and
+  /// the search stays narrow enough for climbs of hundreds of hops).
   int lowest_robots{2};
   int hop_at_once{1};                 ///< robots hopping together (1: one at a time)
-  std::size_t max_expansions{50000};  ///< give up after expanding this many stances
+  std::size_t max_expansions{20000};  ///< stances a segment may expand before it gives up
   StanceOptions stance{};
 };
 
-/// A stance and the hop into it.
+/// A stance and the hops into it.
 struct SearchStep {
-  std::vector<std::uint32_t> stance;  ///< site per robot after the hop
-  int robot{-1};                      ///< robot that hopped (0-based; -1 for the start)
-  HopCost cost{};                     ///< the hop table's cost of the hop
-  double contingency_margin{0.0};     ///< of the stance the hop left from
+  std::vector<std::uint32_t> stance;  ///< site per robot after the step
+  std::vector<int> robots;            ///< robots that hopped (0-based; none for the start)
+  std::vector<HopCost> costs;         ///< the hop table's cost of each robot's hop
+  double contingency_margin{0.0};     ///< of the stance the hops left from
 };
 
 /// The outcome of a search.
 struct SearchResult {
   bool solved{false};
   std::string reason;            ///< when not: where the search got stuck and why
-  std::vector<SearchStep> path;  ///< from the start stance to the goal
-  std::size_t expansions{0};     ///< stances expanded
-  std::size_t generated{0};      ///< successor stances checked
-  double best_height{0.0};       ///< highest lowest-robot height reached [m]
-  /// Why successors were rejected, most frequent first: the search's view of where it is stuck.
+  std::string planner;           ///< which planner ran
+  std::vector<SearchStep> path;  ///< from the start stance to the goal (or as far as it got)
+  std::size_t expansions{0};     ///< stances expanded (stance-search)
+  std::size_t generated{0};      ///< successor stances checked (stance-search)
+  double best_height{0.0};       ///< highest lowest-robot height of the path [m]
+  double seconds{0.0};           ///< time the planner ran [s]
+  /// Why moves were refused, most frequent first: the search's view of where it is stuck.
   std::vector<std::pair<std::string, std::size_t>> rejections;
 };
 
 /// Search for stances from \p start until every robot's site is \p goal_height [m] above the
-/// start's lowest site. \p stop, when given, ends the search early when it returns true.
+/// start's lowest site (along the coarse route on a real cliff). \p stop, when given, ends the
+/// search early when it returns true. Throws InputError for options out of range or an
+/// unknown planner.
 [[nodiscard]] SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
                                          const HopCostModel& costs,
                                          const std::vector<std::uint32_t>& start,
                                          double goal_height, const SearchOptions& options,
                                          const std::function<bool()>& stop = {});
 
-/// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass,
-/// one after the other.
+/// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass;
+/// the hops of one step start together, the next step when the last of them has landed.
 [[nodiscard]] PlanResult planFromSearch(const Scenario& scenario, const SiteSource& sites,
                                         const SearchResult& search, double goal_height,
                                         const std::string& planner_name,

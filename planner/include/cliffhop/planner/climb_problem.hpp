@@ -1,0 +1,180 @@
+#pragma once
+/// \file climb_problem.hpp
+/// The climb as a search problem, without any planner in it: the grip sites, the hop cost
+/// table, the stance rules, the goal, and the coarse route that tells which way is up on a
+/// real cliff. The OMPL state space, validity checker, motion validator, control sampler and
+/// objectives (planner/ompl/) are thin views of this one object, so every planner that runs on
+/// them sees the same problem.
+///
+/// The coarse route (design notes, "Planning"): the wall is cut into square cells along x and
+/// z; a cell without a usable grip site is impassable, the others cost their size times a
+/// factor that grows with the share of their sites that do not hold; Dijkstra from the goal's
+/// row gives every cell its distance to go. A site's distance to go, interpolated between
+/// cell centres and never below its height under the goal, measures progress: on a flat wall
+/// it is the height still to climb, around a slab it is the way round.
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "cliffhop/planner/hop_cost_model.hpp"
+#include "cliffhop/planner/scenario.hpp"
+#include "cliffhop/planner/site_source.hpp"
+#include "cliffhop/planner/stance_checker.hpp"
+
+namespace cliffhop::planner {
+
+/// Largest formation a stance state holds.
+inline constexpr int kMaxStanceRobots = 8;
+
+/// What a climb minimises; the weights of a mixture (all three may be non-zero).
+struct SearchObjective {
+  double propellant{1.0};  ///< weight of propellant [1/kg]
+  double time{0.0};        ///< weight of time [1/s]
+  double risk{0.0};        ///< weight of risk: -log P(the grip holds), summed over hops [-]
+  /// Cost of one hop of \p cost landing on a site gripped with probability \p p_grip.
+  [[nodiscard]] double of(const HopCost& cost, double p_grip) const;
+  /// Name: "propellant", "time", "risk" or "weighted".
+  [[nodiscard]] std::string name() const;
+};
+
+/// The rules of the climb's moves.
+struct ClimbRules {
+  double reach{1.8};            ///< farthest hop considered [m]
+  double min_rise{0.3};         ///< least progress (distance to go gained) a hop must make [m]
+  int candidates_per_robot{8};  ///< landing sites offered per robot and stance, best first
+  /// Only the robots farthest from the goal may hop (a climbing formation keeps together).
+  int lowest_robots{2};
+  int hop_at_once{1};  ///< robots hopping together
+  /// Interior points of a hop's nominal arc must clear the terrain by the robot's radius less
+  /// this [m] (the exact hop then bends the arc out as far as it needs).
+  double arc_allowance{0.02};
+  double route_cell{1.0};  ///< cell size of the coarse route [m]
+  StanceOptions stance{};
+};
+
+/// A landing site offered for one robot's hop from a stance.
+struct HopCandidate {
+  std::uint32_t site{0};
+  HopCost cost{};
+  double key{0.0};  ///< cost of the hop less the weighted progress it makes (smaller first)
+};
+
+/// Counts of why moves were refused: where a search is stuck.
+using RejectionLog = std::map<std::string, std::size_t>;
+
+/// The climb of one scenario's formation on one set of sites, from a start stance to a goal
+/// height. Holds references to \p scenario, \p sites and \p costs: they must outlive it.
+class ClimbProblem {
+ public:
+  /// Throws InputError when the formation is larger than kMaxStanceRobots, the start stance
+  /// names a site that does not exist, or a rule is out of range.
+  ClimbProblem(const Scenario& scenario, const SiteSource& sites, const HopCostModel& costs,
+               std::vector<std::uint32_t> start, double goal_height, ClimbRules rules = {},
+               SearchObjective objective = {});
+
+  [[nodiscard]] const Scenario& scenario() const { return scenario_; }
+  [[nodiscard]] const SiteSource& sites() const { return sites_; }
+  [[nodiscard]] const HopCostModel& costs() const { return costs_; }
+  [[nodiscard]] const ClimbRules& rules() const { return rules_; }
+  [[nodiscard]] const SearchObjective& objective() const { return objective_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& start() const { return start_; }
+  [[nodiscard]] int robots() const { return static_cast<int>(start_.size()); }
+  /// Height of the goal above the start's lowest site [m].
+  [[nodiscard]] double goalHeight() const { return goal_height_; }
+  /// Height of the start's lowest site, frame W [m].
+  [[nodiscard]] double startZ() const { return z0_; }
+  /// The mass the statics and the cost table use: take-off mass, the heaviest [kg].
+  [[nodiscard]] double mass() const { return scenario_.robot.mass; }
+
+  /// Distance still to go from site \p i to the goal along the coarse route [m] (0 at or
+  /// above the goal; very large where the route is cut off).
+  [[nodiscard]] double toGo(std::uint32_t i) const;
+  /// Largest distance to go over the robots of \p stance [m]: 0 means the goal is reached.
+  [[nodiscard]] double stanceToGo(std::span<const std::uint32_t> stance) const;
+  /// Admissible estimate of the objective still to pay from \p stance: the least cost per
+  /// metre of the table times the distance every robot has to go.
+  [[nodiscard]] double heuristic(std::span<const std::uint32_t> stance) const;
+  /// Least objective cost per metre of progress of one robot [objective/m].
+  [[nodiscard]] double costPerMetre() const { return per_metre_; }
+  /// Height of the lowest robot of \p stance above the start [m].
+  [[nodiscard]] double heightClimbed(std::span<const std::uint32_t> stance) const;
+
+  /// The robots allowed to hop next from \p stance, farthest from the goal first.
+  [[nodiscard]] std::vector<int> movers(std::span<const std::uint32_t> stance) const;
+  /// Landing sites for robot \p robot's hop from \p stance: usable, within reach, making
+  /// at least min_rise of progress, not overlapping another robot, costed by the table and
+  /// with an arc that clears the terrain; the best candidates_per_robot of them, best first,
+  /// ranked by cost less \p progress_weight times the progress (weighted A*'s view).
+  void candidates(std::span<const std::uint32_t> stance, int robot, double progress_weight,
+                  std::vector<HopCandidate>& out) const;
+  /// The hop of robot \p robot from site \p from to site \p to, as the table costs it, when
+  /// it is a move of the climb (within reach, costed, its arc clear); otherwise nothing and,
+  /// when \p why is given, the reason.
+  [[nodiscard]] std::optional<HopCost> hop(std::uint32_t from, std::uint32_t to,
+                                           std::string* why = nullptr) const;
+  /// Objective cost of a hop landing on site \p to.
+  [[nodiscard]] double hopObjective(const HopCost& cost, std::uint32_t to) const;
+
+  /// Is \p stance a valid stance to stand in (tethers, equilibrium)? Counts refusals.
+  [[nodiscard]] StanceVerdict arrive(std::span<const std::uint32_t> stance) const;
+  /// May the robots of \p hopping leave \p stance (contingency: they fail and hang)? Counts
+  /// refusals; the last answer is cached.
+  [[nodiscard]] StanceVerdict leave(std::span<const std::uint32_t> stance,
+                                    dynamics::RobotMask hopping) const;
+
+  /// Refusals so far, by reason.
+  [[nodiscard]] const RejectionLog& rejections() const { return rejected_; }
+  /// Count one refusal.
+  void reject(const std::string& why) const { ++rejected_[why]; }
+  /// Forget the refusals and the cache (a new run).
+  void clearRejections() const;
+
+  /// The coarse route's distance to go at each cell centre, row-major by z then x [m], and
+  /// its grid, for reports.
+  [[nodiscard]] const std::vector<double>& routeField() const { return route_; }
+
+ private:
+  void buildRoute();
+  [[nodiscard]] bool arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // The best landing sites from one site, ignoring the other robots, with clear arcs.
+  struct FromSite {
+    std::vector<HopCandidate> best;  // best first, at most `keep` of them
+    bool truncated{false};           // more sites qualified than kept
+    std::string none;                // why there are none
+  };
+  [[nodiscard]] FromSite rankFrom(std::uint32_t from, double progress_weight,
+                                  std::size_t keep) const;
+
+  const Scenario& scenario_;
+  const SiteSource& sites_;
+  const HopCostModel& costs_;
+  std::vector<std::uint32_t> start_;
+  double goal_height_;
+  ClimbRules rules_;
+  SearchObjective objective_;
+  StanceChecker checker_;
+  std::optional<dynamics::ClearanceQuery> clearance_;
+  double z0_{0.0};
+  double goal_z_{0.0};
+  double per_metre_{0.0};
+  // Coarse route.
+  double x_min_{0.0}, z_min_{0.0};
+  int nx_{0}, nz_{0};
+  std::vector<double> route_;
+  std::vector<double> site_to_go_;
+  // Book-keeping of refusals and the last contingency verdict.
+  mutable RejectionLog rejected_;
+  mutable std::vector<std::uint32_t> leave_stance_;
+  mutable dynamics::RobotMask leave_mask_{0};
+  mutable StanceVerdict leave_verdict_{};
+  mutable bool leave_cached_{false};
+  // Landing sites by take-off site, for one progress weight.
+  mutable std::unordered_map<std::uint32_t, FromSite> from_cache_;
+  mutable double from_cache_weight_{-1.0};
+};
+
+}  // namespace cliffhop::planner

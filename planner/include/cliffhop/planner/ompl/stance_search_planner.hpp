@@ -1,0 +1,70 @@
+#pragma once
+/// \file stance_search_planner.hpp
+/// The planner that scales to climbs of hundreds of hops, as an ompl::base::Planner: weighted
+/// A* over the stance graph (Bretl), run in segments of a receding horizon. From the stance
+/// the last segment reached it searches until the formation has made `horizon` metres of
+/// progress (distance to go along the coarse route), commits that segment, and goes on; a
+/// segment that finds no way on within max_expansions is searched again with the heuristic
+/// weight doubled (twice, so up to 4 w), then from the segment before with the horizon doubled.
+/// Successors are the candidate hops of the robots farthest from the goal
+/// (ClimbProblem::candidates), checked with the SpaceInformation's motion validator (reach,
+/// arc, contingency, equilibrium) and costed by the problem definition's objective; the
+/// heuristic is the objective's cost-to-go. Within a segment the plan costs at most
+/// heuristic_weight times the best (weight 1: optimal within the candidate moves).
+///
+/// The space information must be a control::SpaceInformation over a StanceStateSpace with a
+/// HopControlSpace: the solution is a control::PathControl whose controls are the hops.
+
+#include <string>
+
+#include <ompl/base/Planner.h>
+
+#include "cliffhop/planner/ompl/stance_state_space.hpp"
+
+namespace cliffhop::planner::ompl_climb {
+
+class StanceSearchPlanner final : public ompl::base::Planner {
+ public:
+  explicit StanceSearchPlanner(const ompl::base::SpaceInformationPtr& si);
+  ~StanceSearchPlanner() override;
+  StanceSearchPlanner(const StanceSearchPlanner&) = delete;
+  StanceSearchPlanner& operator=(const StanceSearchPlanner&) = delete;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /// w of weighted A*: >= 1.
+  void setHeuristicWeight(double w);
+  [[nodiscard]] double getHeuristicWeight() const { return weight_; }
+  /// Progress a segment must make before it is committed [m]; 0: the whole climb at once.
+  void setHorizon(double metres);
+  [[nodiscard]] double getHorizon() const { return horizon_; }
+  /// Stances a segment may expand before it gives up.
+  void setMaxExpansions(unsigned int n) { max_expansions_ = n; }
+  [[nodiscard]] unsigned int getMaxExpansions() const { return max_expansions_; }
+
+  /// Why the last solve did not reach the goal (empty when it did).
+  [[nodiscard]] const std::string& lastReason() const { return reason_; }
+  /// Stances expanded and successors checked by the last solve.
+  [[nodiscard]] std::size_t expansions() const { return expansions_; }
+  [[nodiscard]] std::size_t generated() const { return generated_; }
+  /// Highest lowest-robot height the last solve reached above the start [m].
+  [[nodiscard]] double bestHeight() const { return best_height_; }
+
+ private:
+  double weight_{3.0};
+  double horizon_{4.0};
+  unsigned int max_expansions_{20000};
+  std::string reason_;
+  std::size_t expansions_{0};
+  std::size_t generated_{0};
+  double best_height_{0.0};
+  void freeDataStates() const;
+
+  std::vector<std::vector<std::uint32_t>> last_path_;
+  mutable std::vector<ompl::base::State*> data_states_;  // handed to PlannerData
+};
+
+}  // namespace cliffhop::planner::ompl_climb

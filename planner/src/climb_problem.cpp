@@ -1,0 +1,354 @@
+#include "cliffhop/planner/climb_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/core/format.hpp"
+
+namespace cliffhop::planner {
+namespace {
+
+constexpr double kCutOff = 1e6;  // distance to go of a site the route cannot reach [m]
+
+}  // namespace
+
+double SearchObjective::of(const HopCost& c, double p_grip) const {
+  const double risk_term = p_grip > 0.0 ? -std::log(std::min(p_grip, 1.0)) : 1e9;
+  return propellant * c.propellant + time * c.flight_time + risk * risk_term;
+}
+
+std::string SearchObjective::name() const {
+  const int terms = (propellant > 0.0) + (time > 0.0) + (risk > 0.0);
+  if (terms != 1) return "weighted";
+  return propellant > 0.0 ? "propellant" : time > 0.0 ? "time" : "risk";
+}
+
+ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
+                           const HopCostModel& costs, std::vector<std::uint32_t> start,
+                           double goal_height, ClimbRules rules, SearchObjective objective)
+    : scenario_(scenario),
+      sites_(sites),
+      costs_(costs),
+      start_(std::move(start)),
+      goal_height_(goal_height),
+      rules_(rules),
+      objective_(objective),
+      checker_(scenario, sites, rules.stance),
+      clearance_(sites.clearance()) {
+  if (start_.empty() || start_.size() > static_cast<std::size_t>(kMaxStanceRobots)) {
+    throw InputError("a climb needs 1 to " + std::to_string(kMaxStanceRobots) + " robots, got " +
+                         std::to_string(start_.size()),
+                     "formation.robots");
+  }
+  for (std::uint32_t s : start_) {
+    if (s >= sites.size()) {
+      throw InputError("start site " + std::to_string(s) + " does not exist (" +
+                           std::to_string(sites.size()) + " sites)",
+                       "start");
+    }
+  }
+  if (!(goal_height > 0.0)) {
+    throw InputError("must be > 0, got " + formatNumber(goal_height), "goal_height");
+  }
+  if (!(rules_.reach > 0.0)) throw InputError("must be > 0", "reach");
+  if (!(rules_.route_cell > 0.0)) throw InputError("must be > 0", "route_cell");
+  if (rules_.hop_at_once < 1 || rules_.hop_at_once >= robots()) {
+    throw InputError("must be 1 to " + std::to_string(robots() - 1) + ", got " +
+                         std::to_string(rules_.hop_at_once),
+                     "--hop-at-once");
+  }
+  if (objective_.propellant < 0.0 || objective_.time < 0.0 || objective_.risk < 0.0 ||
+      objective_.propellant + objective_.time + objective_.risk <= 0.0) {
+    throw InputError("weights must be >= 0 and not all 0", "objective");
+  }
+  z0_ = std::numeric_limits<double>::infinity();
+  for (std::uint32_t s : start_) z0_ = std::min(z0_, sites.site(s).position.z());
+  goal_z_ = z0_ + goal_height_;
+  per_metre_ = objective_.propellant * costs_.leastPropellantPerMetre(scenario_.robot.dryMass()) +
+               objective_.time * costs_.leastTimePerMetre();
+  buildRoute();
+}
+
+void ClimbProblem::buildRoute() {
+  const double cell = rules_.route_cell;
+  double x_max = -std::numeric_limits<double>::infinity();
+  double z_max = x_max;
+  x_min_ = z_min_ = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < sites_.size(); ++i) {
+    const Eigen::Vector3d& p = sites_.site(i).position;
+    x_min_ = std::min(x_min_, p.x());
+    x_max = std::max(x_max, p.x());
+    z_min_ = std::min(z_min_, p.z());
+    z_max = std::max(z_max, p.z());
+  }
+  nx_ = static_cast<int>(std::floor((x_max - x_min_) / cell)) + 1;
+  nz_ = static_cast<int>(std::floor((z_max - z_min_) / cell)) + 1;
+  const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_);
+  std::vector<int> total(cells, 0), usable(cells, 0);
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    const int i = std::clamp(static_cast<int>(std::floor((p.x() - x_min_) / cell)), 0, nx_ - 1);
+    const int k = std::clamp(static_cast<int>(std::floor((p.z() - z_min_) / cell)), 0, nz_ - 1);
+    return static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(i);
+  };
+  for (std::size_t i = 0; i < sites_.size(); ++i) {
+    const std::size_t c = cellOf(sites_.site(i).position);
+    ++total[c];
+    if (sites_.site(i).usable) ++usable[c];
+  }
+  // Dijkstra from the goal's rows over 8-neighbours; a cell's step costs its size times
+  // 1 + 3 (share of its sites that do not hold).
+  const double inf = std::numeric_limits<double>::infinity();
+  route_.assign(cells, inf);
+  auto factor = [&](std::size_t c) {
+    return usable[c] == 0 ? inf : 1.0 + 3.0 * (1.0 - static_cast<double>(usable[c]) / total[c]);
+  };
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  // The goal's rows: those reaching above the goal, or the top row when the sites end below it.
+  const double seed_above = std::min(goal_z_, z_min_ + (nz_ - 1) * cell);
+  for (int k = 0; k < nz_; ++k) {
+    const double top = z_min_ + (k + 1) * cell;
+    if (top <= seed_above) continue;
+    const double centre = z_min_ + (k + 0.5) * cell;
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t c =
+          static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+      if (usable[c] == 0) continue;
+      route_[c] = goal_z_ - centre;  // may be < 0: exact for a flat wall below
+      open.emplace(route_[c], c);
+    }
+  }
+  while (!open.empty()) {
+    const auto [d, c] = open.top();
+    open.pop();
+    if (d > route_[c]) continue;
+    const int k = static_cast<int>(c / static_cast<std::size_t>(nx_));
+    const int i = static_cast<int>(c % static_cast<std::size_t>(nx_));
+    for (int dk = -1; dk <= 1; ++dk) {
+      for (int di = -1; di <= 1; ++di) {
+        if ((dk == 0 && di == 0) || k + dk < 0 || k + dk >= nz_ || i + di < 0 || i + di >= nx_)
+          continue;
+        const std::size_t n = static_cast<std::size_t>(k + dk) * static_cast<std::size_t>(nx_) +
+                              static_cast<std::size_t>(i + di);
+        const double step = cell * std::hypot(dk, di) * 0.5 * (factor(c) + factor(n));
+        if (d + step < route_[n]) {
+          route_[n] = d + step;
+          open.emplace(route_[n], n);
+        }
+      }
+    }
+  }
+  site_to_go_.resize(sites_.size());
+  for (std::size_t i = 0; i < sites_.size(); ++i) {
+    const Eigen::Vector3d& p = sites_.site(i).position;
+    const double below = goal_z_ - p.z();
+    if (below <= 0.0) {
+      site_to_go_[i] = 0.0;
+      continue;
+    }
+    const std::size_t c = cellOf(p);
+    const int k = static_cast<int>(c / static_cast<std::size_t>(nx_));
+    const double centre = z_min_ + (k + 0.5) * cell;
+    const double along = route_[c] + (centre - p.z());
+    site_to_go_[i] = std::isfinite(route_[c]) ? std::max(below, along) : kCutOff;
+  }
+}
+
+double ClimbProblem::toGo(std::uint32_t i) const { return site_to_go_[i]; }
+
+double ClimbProblem::stanceToGo(std::span<const std::uint32_t> stance) const {
+  double worst = 0.0;
+  for (std::uint32_t s : stance) worst = std::max(worst, toGo(s));
+  return worst;
+}
+
+double ClimbProblem::heuristic(std::span<const std::uint32_t> stance) const {
+  double h = 0.0;
+  for (std::uint32_t s : stance) h += toGo(s);
+  return per_metre_ * h;
+}
+
+double ClimbProblem::heightClimbed(std::span<const std::uint32_t> stance) const {
+  double z = std::numeric_limits<double>::infinity();
+  for (std::uint32_t s : stance) z = std::min(z, sites_.site(s).position.z());
+  return z - z0_;
+}
+
+std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance) const {
+  std::vector<int> order;
+  for (int r = 0; r < static_cast<int>(stance.size()); ++r) {
+    if (toGo(stance[static_cast<std::size_t>(r)]) > 0.0) order.push_back(r);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return toGo(stance[static_cast<std::size_t>(a)]) > toGo(stance[static_cast<std::size_t>(b)]);
+  });
+  if (order.size() > static_cast<std::size_t>(std::max(rules_.lowest_robots, 1))) {
+    order.resize(static_cast<std::size_t>(std::max(rules_.lowest_robots, 1)));
+  }
+  return order;
+}
+
+bool ClimbProblem::arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  if (!clearance_) return true;  // the flat wall: the hop optimiser keeps off it
+  const double need = scenario_.robot.radius() - rules_.arc_allowance;
+  const int samples = std::max(3, static_cast<int>(std::ceil((b - a).norm() / 0.1)));
+  for (int j = 1; j < samples; ++j) {
+    const double s = static_cast<double>(j) / samples;
+    if (s < 0.15 || s > 0.85) continue;  // the ends touch the wall
+    if (clearance_->distance(a + s * (b - a), nullptr) < need) return false;
+  }
+  return true;
+}
+
+std::optional<HopCost> ClimbProblem::hop(std::uint32_t from, std::uint32_t to,
+                                         std::string* why) const {
+  const Eigen::Vector3d d = sites_.site(to).position - sites_.site(from).position;
+  if (d.norm() > rules_.reach) {
+    if (why) *why = "beyond reach";
+    return std::nullopt;
+  }
+  const auto c = costs_.cost(d.z(), std::hypot(d.x(), d.y()), mass());
+  if (!c) {
+    if (why) *why = "no hop of the cost table lands there";
+    return std::nullopt;
+  }
+  const double r = scenario_.robot.radius();
+  if (!arcClear(sites_.robotCentre(from, r), sites_.robotCentre(to, r))) {
+    if (why) *why = "the hop's arc hits the terrain";
+    return std::nullopt;
+  }
+  return c;
+}
+
+double ClimbProblem::hopObjective(const HopCost& cost, std::uint32_t to) const {
+  return objective_.of(cost, sites_.site(to).p_grip);
+}
+
+ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progress_weight,
+                                              std::size_t keep) const {
+  FromSite out;
+  const Eigen::Vector3d& p_from = sites_.site(from).position;
+  const double r = scenario_.robot.radius();
+  std::vector<std::uint32_t> near;
+  sites_.near(p_from, rules_.reach, near);
+  std::size_t unusable = 0, backwards = 0, uncosted = 0, blocked = 0;
+  std::vector<HopCandidate>& all = out.best;
+  for (std::uint32_t t : near) {
+    const PlannerSite& site = sites_.site(t);
+    if (!site.usable) {
+      ++unusable;
+      continue;
+    }
+    const double gain = toGo(from) - toGo(t);
+    if (gain < std::min(rules_.min_rise, toGo(from))) {  // near the goal, reaching it will do
+      ++backwards;
+      continue;
+    }
+    const Eigen::Vector3d d = site.position - p_from;
+    const auto c = costs_.cost(d.z(), std::hypot(d.x(), d.y()), mass());
+    if (!c) {
+      ++uncosted;
+      continue;
+    }
+    all.push_back({t, *c, hopObjective(*c, t) - progress_weight * per_metre_ * gain});
+  }
+  // Rank, then check the arcs of the best only: the terrain query is the dear part.
+  std::sort(all.begin(), all.end(), [](const HopCandidate& a, const HopCandidate& b) {
+    return a.key < b.key || (a.key == b.key && a.site < b.site);
+  });
+  std::size_t kept = 0;
+  std::size_t j = 0;
+  for (; j < all.size() && kept < keep; ++j) {
+    if (arcClear(sites_.robotCentre(from, r), sites_.robotCentre(all[j].site, r))) {
+      all[kept++] = all[j];
+    } else {
+      ++blocked;
+    }
+  }
+  out.truncated = j < all.size();
+  all.resize(kept);
+  all.shrink_to_fit();
+  if (all.empty()) {
+    const std::size_t worst = std::max({unusable, backwards, uncosted, blocked});
+    out.none = worst == 0           ? "no grip site within reach"
+               : worst == blocked   ? "every hop's arc within reach hits the terrain"
+               : worst == backwards ? "no usable site within reach makes progress"
+               : worst == uncosted  ? "no hop of the cost table reaches the sites"
+                                    : "the sites within reach do not hold (unusable)";
+  }
+  return out;
+}
+
+void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
+                              double progress_weight, std::vector<HopCandidate>& out) const {
+  out.clear();
+  if (progress_weight != from_cache_weight_) {
+    from_cache_.clear();
+    from_cache_weight_ = progress_weight;
+  }
+  const auto rs = static_cast<std::size_t>(robot);
+  const std::uint32_t from = stance[rs];
+  auto it = from_cache_.find(from);
+  const auto want = static_cast<std::size_t>(std::max(rules_.candidates_per_robot, 1));
+  if (it == from_cache_.end()) {
+    it = from_cache_.emplace(from, rankFrom(from, progress_weight, 4 * want)).first;
+  }
+  if (it->second.best.empty()) {
+    reject(it->second.none);
+    return;
+  }
+  const double r = scenario_.robot.radius();
+  auto pick = [&](const FromSite& ranked) {
+    out.clear();
+    for (const HopCandidate& c : ranked.best) {
+      const Eigen::Vector3d centre = sites_.robotCentre(c.site, r);
+      bool overlaps = false;
+      for (std::size_t q = 0; q < stance.size() && !overlaps; ++q) {
+        overlaps = q != rs &&
+                   (sites_.robotCentre(stance[q], r) - centre).norm() < scenario_.robot.diameter;
+      }
+      if (!overlaps) out.push_back(c);
+      if (out.size() == want) break;
+    }
+  };
+  pick(it->second);
+  if (out.size() < want && it->second.truncated) {
+    // The other robots took too many of the best: rank every site from here, once.
+    it->second = rankFrom(from, progress_weight, std::numeric_limits<std::size_t>::max());
+    pick(it->second);
+  }
+  if (out.empty()) reject("the sites within reach are taken by other robots");
+}
+
+StanceVerdict ClimbProblem::arrive(std::span<const std::uint32_t> stance) const {
+  StanceVerdict v = checker_.check(stance, mass(), 0);
+  if (!v.valid) reject(v.reason);
+  return v;
+}
+
+StanceVerdict ClimbProblem::leave(std::span<const std::uint32_t> stance,
+                                  dynamics::RobotMask hopping) const {
+  if (leave_cached_ && hopping == leave_mask_ &&
+      std::equal(stance.begin(), stance.end(), leave_stance_.begin(), leave_stance_.end())) {
+    return leave_verdict_;
+  }
+  leave_verdict_ = checker_.check(stance, mass(), hopping);
+  leave_stance_.assign(stance.begin(), stance.end());
+  leave_mask_ = hopping;
+  leave_cached_ = true;
+  if (!leave_verdict_.valid)
+    reject(leave_verdict_.reason.substr(0, leave_verdict_.reason.find(',')));
+  return leave_verdict_;
+}
+
+void ClimbProblem::clearRejections() const {
+  rejected_.clear();
+  leave_cached_ = false;
+  from_cache_.clear();
+}
+
+}  // namespace cliffhop::planner
