@@ -36,6 +36,17 @@ if(CLIFFHOP_BUILD_APPS)
   set_tests_properties(cli.tests PROPERTIES TIMEOUT 300)
 endif()
 
+# Browser tests: the pages the command writes, opened in Debian's headless Chromium through
+# playwright-core from the build's web/node_modules (tests/web; label "browser").
+if(CLIFFHOP_BUILD_APPS)
+  add_test(NAME browser.replay
+    COMMAND ${CMAKE_COMMAND} -E env CLIFFHOP=$<TARGET_FILE:cliffhop>
+      CLIFFHOP_NODE_MODULES=${CLIFFHOP_WEB_NODE_MODULES}
+      ${CLIFFHOP_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/replay_test.mjs
+      ${CMAKE_CURRENT_BINARY_DIR}/web/replay)
+  set_tests_properties(browser.replay PROPERTIES LABELS browser TIMEOUT 300)
+endif()
+
 # The installed package: install into a scratch prefix, then configure, build and run a small
 # consumer against it with find_package(cliffhop).
 option(CLIFFHOP_TEST_INSTALL "Test the installed CMake package with a consumer build" ON)

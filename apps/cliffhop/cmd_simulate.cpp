@@ -13,15 +13,62 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/plan.hpp"
+#include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
+#include "replay.hpp"
+#include "web_page.hpp"
 
 namespace cliffhop::app {
+namespace {
+
+// An output file must be creatable before the simulation runs: its directory exists and is
+// writable, and it is not itself a directory. InputError naming \p option and \p path otherwise.
+void checkWritable(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  const auto dir = fs::absolute(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError("cannot be written: directory '" + dir.string() + "' does not exist", option,
+                     path);
+  }
+  if (fs::is_directory(path, ec)) {
+    throw InputError("cannot be written: it is a directory", option, path);
+  }
+  if (access(dir.c_str(), W_OK) != 0) {
+    throw InputError("cannot be written: directory '" + dir.string() + "' is not writable", option,
+                     path);
+  }
+}
+
+// The terrain a plan was made on, for the replay to draw; null for the flat wall. A relative
+// path is tried as it is, then beside the plan file.
+std::unique_ptr<terrain::Terrain> planTerrain(const planner::Plan& plan,
+                                              const std::string& plan_file) {
+  namespace fs = std::filesystem;
+  if (plan.terrain_file.empty()) return nullptr;
+  fs::path path = plan.terrain_file;
+  std::error_code ec;
+  if (path.is_relative() && !fs::exists(path, ec)) {
+    const fs::path beside = fs::path(plan_file).parent_path() / path;
+    if (fs::exists(beside, ec)) path = beside;
+  }
+  if (!fs::exists(path, ec)) {
+    throw InputError("names the terrain '" + plan.terrain_file +
+                         "', which --html needs to draw the cliff and which does not exist",
+                     "terrain", plan_file);
+  }
+  return std::make_unique<terrain::Terrain>(
+      terrain::Terrain::load(path, plan.scenario.microspines));
+}
+
+}  // namespace
 
 Runner addSimulateCommand(CLI::App& app) {
   struct Options {
     std::string plan_file;
     std::vector<std::string> fail_grip;
     std::string csv;
+    std::string html;
     bool json{false};
   };
   auto o = std::make_shared<Options>();
@@ -38,6 +85,10 @@ Runner addSimulateCommand(CLI::App& app) {
                   "tethers and hops back (repeatable)");
   sub->add_option("--csv", o->csv,
                   "write every robot's position and the formation's centre over time (CSV)");
+  sub->add_option("--html", o->html,
+                  "write a replay of the climb: one self-contained web page (three.js) with the "
+                  "cliff, the robots, the tethers and the hop arcs over time; play, pause, scrub, "
+                  "follow a robot");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {
@@ -47,13 +98,11 @@ Runner addSimulateCommand(CLI::App& app) {
       so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
     }
     planner::validateFailGrips(plan, so.fail_grips, "--fail-grip");
-    if (!o->csv.empty()) {
-      const auto dir = std::filesystem::absolute(o->csv).parent_path();
-      std::error_code ec;
-      if (!std::filesystem::is_directory(dir, ec)) {
-        throw InputError("cannot be written: directory '" + dir.string() + "' does not exist",
-                         "--csv", o->csv);
-      }
+    if (!o->csv.empty()) checkWritable("--csv", o->csv);
+    std::unique_ptr<terrain::Terrain> cliff;
+    if (!o->html.empty()) {
+      checkWritable("--html", o->html);
+      cliff = planTerrain(plan, o->plan_file);
     }
 
     const bool tty = isatty(STDERR_FILENO) != 0;
@@ -72,6 +121,11 @@ Runner addSimulateCommand(CLI::App& app) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!o->csv.empty()) writeTextFileAtomically(o->csv, planner::samplesCsv(sim));
+    if (!o->html.empty()) {
+      writeWebPage(o->html, "--html", "replay.html", "replay.js",
+                   "cliffhop replay: " + std::filesystem::path(o->plan_file).filename().string(),
+                   replayData(plan, sim, cliff.get(), o->plan_file));
+    }
 
     if (o->json) {
       nlohmann::ordered_json j;
@@ -118,6 +172,7 @@ Runner addSimulateCommand(CLI::App& app) {
       j["integrator_steps"] = sim.steps;
       j["wall_time_s"] = seconds;
       if (!o->csv.empty()) j["csv_file"] = o->csv;
+      if (!o->html.empty()) j["html_file"] = o->html;
       printJson(j);
     } else {
       std::cout << "Simulation of " << o->plan_file << ": " << plan.hops.size() << " hops of "
@@ -165,6 +220,7 @@ Runner addSimulateCommand(CLI::App& app) {
                 << " s)\n";
       std::cout.flush();
       if (!o->csv.empty()) std::cerr << "wrote " << o->csv << "\n";
+      if (!o->html.empty()) std::cerr << "wrote " << o->html << "\n";
     }
     return sim.succeeded ? int{kExitOk} : int{kExitInfeasible};
   };

@@ -362,6 +362,44 @@ check "simulate malformed spec message" has "must be robot=R,hop=H" "$tmp/err"
 check "simulate bad csv dir exits 2" run 2 simulate "$tmp/sim-plan.json" --csv "$tmp/no/dir/x.csv"
 check "simulate bad csv wrote nothing" test ! -e "$tmp/no/dir/x.csv"
 
+# cliffhop simulate --html: one self-contained replay page (the browser test, tests/web, opens it).
+check "simulate help names --html" run 0 simulate --help
+check "simulate help explains --html" has "--html" "$tmp/out"
+check "simulate html" run 0 simulate "$tmp/sim-plan.json" --html "$tmp/replay.html" --csv "$tmp/replay.csv" --json
+check "simulate html page" python3 - "$tmp/replay.html" "$tmp/out" "$tmp/replay.csv" <<'PY'
+import json, re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+assert json.load(open(sys.argv[2]))["html_file"] == sys.argv[1]
+assert page.startswith("<!DOCTYPE html>") and "<title>cliffhop replay: sim-plan.json</title>" in page
+assert not re.search(r"<script[^>]+src=|<link[^>]+href=", page), "the page loads something"
+m = re.search(r'<script type="application/json" id="cliffhop-data">(.*?)</script>', page, re.S)
+d = json.loads(m.group(1))
+assert d["cliffhop_replay"] == 1 and d["robots"] == 4 and d["terrain"]["kind"] == "wall", d.keys()
+assert len([f for f in d["flights"] if f["kind"] == "hop"]) == 8 and d["events"] == []
+rows = open(sys.argv[3]).read().split()[1:]
+assert d["samples"] == len(rows) == len(d["t_ms"]), (d["samples"], len(rows))
+z = 0
+for row, dz in zip(rows, d["robot_tracks"][0]["z_mm"]):  # robot 1's height, in mm
+    z += dz
+    assert abs(z / 1000 - float(row.split(",")[3])) <= 5e-4, (z, row)
+assert len(page) < 2_000_000, len(page)
+PY
+check "simulate html to a missing dir exits 2" run 2 simulate "$tmp/sim-plan.json" --html "$tmp/no/dir/r.html"
+check "simulate html missing dir names the path" has "$tmp/no/dir/r.html: '--html' cannot be written: directory '$tmp/no/dir' does not exist" "$tmp/err"
+check "simulate html to a missing dir wrote nothing" test ! -e "$tmp/no/dir/r.html"
+mkdir -p "$tmp/adir"
+check "simulate html onto a directory exits 2" run 2 simulate "$tmp/sim-plan.json" --html "$tmp/adir"
+check "simulate html onto a directory message" has "'--html' cannot be written: it is a directory" "$tmp/err"
+check "simulate html onto a directory left no temporary" test -z "$(ls -A "$tmp/adir")"
+python3 - "$tmp/sim-plan.json" "$tmp/lost-terrain-plan.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["terrain"] = "gone.bt"
+json.dump(d, open(sys.argv[2], "w"))
+PY
+check "simulate html of a plan whose terrain is gone exits 2" run 2 simulate "$tmp/lost-terrain-plan.json" --html "$tmp/lost.html"
+check "simulate html terrain message" has "'terrain' names the terrain 'gone.bt', which --html needs" "$tmp/err"
+check "simulate html terrain wrote nothing" test ! -e "$tmp/lost.html"
+
 # The planners on OMPL: our stance search, OMPL's control planners, the objectives.
 check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json
 check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['solved'] and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
