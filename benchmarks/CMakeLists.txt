@@ -11,7 +11,9 @@ endfunction()
 
 cliffhop_add_benchmark(NAME bench_scenario SOURCES bench_scenario.cpp LIBS cliffhop::planner)
 cliffhop_add_benchmark(NAME bench_montecarlo SOURCES bench_montecarlo.cpp LIBS cliffhop::planner)
-cliffhop_add_benchmark(NAME bench_integrator SOURCES bench_integrator.cpp LIBS cliffhop::dynamics)
+cliffhop_add_benchmark(NAME bench_integrator
+  SOURCES bench_integrator.cpp bench_integrator_cliffhop.cpp bench_integrator_odeint.cpp
+  LIBS cliffhop::dynamics)
 cliffhop_add_benchmark(NAME bench_terrain_physics SOURCES bench_terrain_physics.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_terrain SOURCES bench_terrain.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_hop SOURCES bench_hop.cpp LIBS cliffhop::dynamics)

@@ -1,115 +1,40 @@
-// The inline integrator against Boost.Odeint on one rocket hop: a 13-state rigid body
-// (position, velocity, attitude quaternion, body angular velocity) under an attitude PD
-// controller, thrust along body z for 1.04 s, then a coast to 1.5 s, in Mars's uniform
-// gravity. Each solve integrates the two arcs (burn, coast) separately, as the hop models do,
-// so that neither method has to step over the thrust cut-off.
+// The inline integrator against Boost.Odeint on one rocket hop (bench_integrator_hop.hpp):
+// time per simulated second and error, side by side, at equal error.
 //
-// Counters: steps (accepted steps of both arcs), rhs (right-hand side calls), err (2-norm of
-// the final-state error against a fixed-step RK4 reference with 37 500 steps, whose own
-// error is below 1e-13).
+// The two tolerances do not mean the same: ours is Hairer's, the RMS over the components of
+// err_i / (atol + rtol max(|x_i|, |x_new,i|)) <= 1; Odeint's is the largest component of
+// err_i / (atol + rtol (|x_i| + h |dx_i/dt|)) <= 1, stricter, and on this hop its error is half
+// ours at the same tolerance (err = 0.94-1.01 tol for ours, 0.46-0.49 tol for Odeint, tol from
+// 8e-9 to 6e-11). So the cases come in pairs of equal error, ours at tol against Odeint at
+// 2 tol (the err counters show how equal: within 1 % at 1e-9, ours 6 % larger at 6e-11), plus
+// Odeint at ours' tolerance for reference. Each pair is run with the right-hand side defined
+// inline in the file (Hop/: whether GCC inlines it into the integrator is then up to its
+// growth limits) and never inlined (HopOpaqueRhs/: as cliffhop's models, which live in other
+// translation units, so the time beyond the calls is the integrator's).
 //
-// Odeint is a benchmark-only dependency: it is never included by the library or the tests.
+// Counters (see setCounters()): steps, rhs, err [2-norm of the final-state error], sim [CPU
+// seconds per simulated second]. Odeint is a benchmark-only dependency: it is never included
+// by the library or the tests, and here only by bench_integrator_odeint.cpp. The timed solves
+// live in bench_integrator_cliffhop.cpp and bench_integrator_odeint.cpp (see
+// bench_integrator_hop.hpp for why).
 #include <benchmark/benchmark.h>
 
-#include <array>
-#include <cmath>
-#include <cstddef>
+#include <cstdint>
+#include <string>
 
 #include <Eigen/Core>
-#include <boost/numeric/odeint.hpp>
 
+#include "bench_integrator_hop.hpp"
+#include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/integrator.hpp"
 
-namespace {
+namespace cliffhop_bench {
 
-namespace cd = cliffhop::dynamics;
-namespace odeint = boost::numeric::odeint;
-
-constexpr int kN = 13;
-using State = Eigen::Matrix<double, kN, 1>;
-using ArrayState = std::array<double, kN>;
-
-constexpr double kGravity = 3.71;  // Mars [m/s^2]
-constexpr double kBurnEnd = 1.04;  // [s]
-constexpr double kHopEnd = 1.5;    // [s]
-
-// A 20 kg robot, 120 N of thrust along body z, inertia of a 0.5 m sphere-like body and a PD
-// attitude controller towards upright (natural frequency ~3 rad/s, damping ~0.7).
-struct Hop {
-  double accel{6.0};  // thrust / mass [m/s^2] while the burn is on
-  double ixx{0.6};
-  double iyy{0.6};
-  double izz{0.5};  // [kg m^2]
-  double kp{5.0};   // [N m / rad]
-  double kd{2.5};   // [N m s / rad]
-  bool burning{true};
-
-  // dx/dt for x = (p, v, q = (w, x, y, z), omega body); any indexable state.
-  template <class S>
-  void operator()(const S& s, S& d) const {
-    const double qw = s[6], qx = s[7], qy = s[8], qz = s[9];
-    const double wx = s[10], wy = s[11], wz = s[12];
-    d[0] = s[3];
-    d[1] = s[4];
-    d[2] = s[5];
-    const double a = burning ? accel : 0.0;
-    d[3] = a * 2.0 * (qx * qz + qw * qy);
-    d[4] = a * 2.0 * (qy * qz - qw * qx);
-    d[5] = a * (1.0 - 2.0 * (qx * qx + qy * qy)) - kGravity;
-    d[6] = -0.5 * (qx * wx + qy * wy + qz * wz);
-    d[7] = 0.5 * (qw * wx + qy * wz - qz * wy);
-    d[8] = 0.5 * (qw * wy + qz * wx - qx * wz);
-    d[9] = 0.5 * (qw * wz + qx * wy - qy * wx);
-    // PD torque on the attitude error 2 q_w q_vec (the rotation vector for small errors).
-    const double tx = -kp * 2.0 * qw * qx - kd * wx;
-    const double ty = -kp * 2.0 * qw * qy - kd * wy;
-    const double tz = -kp * 2.0 * qw * qz - kd * wz;
-    // Euler's equations: I w' = tau - w x I w.
-    d[10] = (tx - (izz - iyy) * wy * wz) / ixx;
-    d[11] = (ty - (ixx - izz) * wz * wx) / iyy;
-    d[12] = (tz - (iyy - ixx) * wx * wy) / izz;
-  }
-};
-
-State initialState() {
-  // Launched tilted 8 degrees about x and 3 about y, with a small tumble.
-  const double ax = 8.0 * M_PI / 180.0;
-  const double ay = 3.0 * M_PI / 180.0;
-  const Eigen::Vector4d qx{std::cos(ax / 2), std::sin(ax / 2), 0.0, 0.0};
-  const Eigen::Vector4d qy{std::cos(ay / 2), 0.0, std::sin(ay / 2), 0.0};
-  // q = qx * qy (Hamilton product).
-  const Eigen::Vector4d q{qx[0] * qy[0], qx[1] * qy[0], qx[0] * qy[2], qx[1] * qy[2]};
-  State s;
-  s << 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q[0], q[1], q[2], q[3], 0.3, -0.2, 0.1;
-  return s;
-}
-
-// Our DOPRI5, two arcs.
-struct CliffhopSolve {
-  cd::Dopri5<State> dopri;
-  State x;
-  std::int64_t steps{0};
-  std::int64_t rhs{0};
-
-  explicit CliffhopSolve(double tol) : dopri(cd::DopriOptions{.rel_tol = tol, .abs_tol = tol}) {}
-
-  void run() {
-    Hop hop;
-    const auto f = [&hop](double, const State& s, State& d) { hop(s, d); };
-    auto burn = dopri.integrate(f, 0.0, initialState(), kBurnEnd);
-    hop.burning = false;
-    auto coast = dopri.integrate(f, kBurnEnd, burn.x, kHopEnd);
-    x = coast.x;
-    steps = burn.steps_accepted + coast.steps_accepted;
-    rhs = burn.rhs_evaluations + coast.rhs_evaluations;
-  }
-};
-
-State reference() {
+const State& reference() {
   static const State ref = [] {
     Hop hop;
-    const auto f = [&hop](double, const State& s, State& d) { hop(s, d); };
-    cd::Rk4<State> rk4;
+    const auto f = [&hop](double, const State& s, State& d) { hop.derivative(s.data(), d.data()); };
+    cliffhop::dynamics::Rk4<State> rk4;
     const auto burn = rk4.integrate(f, 0.0, initialState(), kBurnEnd, kBurnEnd / 26000.0);
     hop.burning = false;
     return rk4.integrate(f, kBurnEnd, burn.x, kHopEnd, (kHopEnd - kBurnEnd) / 11500.0).x;
@@ -117,93 +42,95 @@ State reference() {
   return ref;
 }
 
-void BM_CliffhopDopri5(benchmark::State& state, double tol) {
-  CliffhopSolve solve(tol);
-  for (auto _ : state) {
-    solve.run();
-    benchmark::DoNotOptimize(solve.x);
-  }
-  state.counters["steps"] = static_cast<double>(solve.steps);
-  state.counters["rhs"] = static_cast<double>(solve.rhs);
-  state.counters["err"] = (solve.x - reference()).norm();
-}
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol5e10, 5e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol3e10, 3e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_CliffhopDopri5, tol1e10, 1e-10)->Unit(benchmark::kMicrosecond);
+namespace {
 
-// The same hop with a dynamic-size state (heap vectors, sized once per solve).
-void BM_CliffhopDopri5Dynamic(benchmark::State& state) {
-  cd::Dopri5<Eigen::VectorXd> dopri(cd::DopriOptions{.rel_tol = 1e-9, .abs_tol = 1e-9});
-  Eigen::VectorXd x;
-  const Eigen::VectorXd x0 = initialState();
-  for (auto _ : state) {
+namespace cd = cliffhop::dynamics;
+
+// Our DOPRI5 on a state type S at tol, two arcs: the final state, steps and rhs calls.
+template <class S>
+struct TwoArcs {
+  cd::Dopri5<S> dopri;
+  S x;
+  std::int64_t steps{0};
+  std::int64_t rhs{0};
+
+  explicit TwoArcs(double tol) : dopri(cd::DopriOptions{.rel_tol = tol, .abs_tol = tol}) {}
+
+  void run(const S& x0) {
     Hop hop;
-    const auto f = [&hop](double, const Eigen::VectorXd& s, Eigen::VectorXd& d) { hop(s, d); };
+    const auto f = [&hop](double, const S& s, S& d) { hop.derivative(s.data(), d.data()); };
     const auto burn = dopri.integrate(f, 0.0, x0, kBurnEnd);
     hop.burning = false;
-    x = dopri.integrate(f, kBurnEnd, burn.x, kHopEnd).x;
-    benchmark::DoNotOptimize(x);
+    const auto coast = dopri.integrate(f, kBurnEnd, burn.x, kHopEnd);
+    x = coast.x;
+    steps = burn.steps_accepted + coast.steps_accepted;
+    rhs = burn.rhs_evaluations + coast.rhs_evaluations;
   }
-  state.counters["err"] = (x - reference()).norm();
-}
-BENCHMARK(BM_CliffhopDopri5Dynamic)->Unit(benchmark::kMicrosecond);
+};
 
-// Odeint's runge_kutta_dopri5 on std::array (its fastest state type), two arcs.
-template <class MakeStepper>
-void odeintHop(benchmark::State& state, MakeStepper make) {
-  State x_final;
-  std::size_t steps = 0;
-  std::size_t rhs = 0;
+// A dynamic-size state (heap vectors, sized once per solve).
+void dynamicState(benchmark::State& state, double tol) {
+  TwoArcs<Eigen::VectorXd> solve(tol);
+  const Eigen::VectorXd x0 = initialState();
   for (auto _ : state) {
-    rhs = 0;
-    const State s0 = initialState();
-    ArrayState x;
-    for (int i = 0; i < kN; ++i) x[static_cast<std::size_t>(i)] = s0[i];
-    Hop hop;
-    const auto f = [&hop, &rhs](const ArrayState& s, ArrayState& d, double) {
-      ++rhs;
-      hop(s, d);
-    };
-    steps = odeint::integrate_adaptive(make(), f, x, 0.0, kBurnEnd, 1e-3);
-    hop.burning = false;
-    steps += odeint::integrate_adaptive(make(), f, x, kBurnEnd, kHopEnd, 1e-3);
-    for (int i = 0; i < kN; ++i) x_final[i] = x[static_cast<std::size_t>(i)];
-    benchmark::DoNotOptimize(x_final);
+    solve.run(x0);
+    benchmark::DoNotOptimize(solve.x);
   }
-  state.counters["steps"] = static_cast<double>(steps);
-  state.counters["rhs"] = static_cast<double>(rhs);
-  state.counters["err"] = (x_final - reference()).norm();
+  setCounters(state, solve.steps, solve.rhs, State(solve.x));
 }
-
-void BM_OdeintDopri5Controlled(benchmark::State& state, double tol) {
-  odeintHop(state, [tol] {
-    return odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<ArrayState>());
-  });
-}
-BENCHMARK_CAPTURE(BM_OdeintDopri5Controlled, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
-
-void BM_OdeintDopri5Dense(benchmark::State& state, double tol) {
-  odeintHop(state, [tol] {
-    return odeint::make_dense_output(tol, tol, odeint::runge_kutta_dopri5<ArrayState>());
-  });
-}
-BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol1e9, 1e-9)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol3e10, 3e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_OdeintDopri5Dense, tol1e10, 1e-10)->Unit(benchmark::kMicrosecond);
 
 // Sanity of the reference: our DOPRI5 at a tolerance far below the errors measured above.
-void BM_ReferenceCrossCheck(benchmark::State& state) {
-  CliffhopSolve solve(1e-14);
+void referenceCrossCheck(benchmark::State& state) {
+  TwoArcs<State> solve(1e-14);
+  const State x0 = initialState();
   for (auto _ : state) {
-    solve.run();
+    solve.run(x0);
     benchmark::DoNotOptimize(solve.x);
   }
   state.counters["steps"] = static_cast<double>(solve.steps);
   state.counters["err"] = (solve.x - reference()).norm();
 }
-BENCHMARK(BM_ReferenceCrossCheck)->Unit(benchmark::kMicrosecond);
+
+std::string tolName(double tol) { return "tol" + cliffhop::formatNumber(tol); }
+
+// Registered in this order, so that each pair of equal error is printed together.
+void registerAll() {
+  const auto add = [](const std::string& name, auto fn) {
+    benchmark::RegisterBenchmark(name.c_str(), fn)->Unit(benchmark::kMicrosecond);
+  };
+  // Ours at tol, Odeint at 2 tol: equal error.
+  for (const double tol : {4e-9, 1e-9, 2.5e-10, 6.25e-11}) {
+    add("Hop/Cliffhop/" + tolName(tol), [tol](benchmark::State& s) { cliffhopHop(s, tol, false); });
+    add("Hop/OdeintDense/" + tolName(2.0 * tol),
+        [tol](benchmark::State& s) { odeintDense(s, 2.0 * tol, false); });
+  }
+  add("Hop/OdeintControlled/" + tolName(2e-9),
+      [](benchmark::State& s) { odeintControlled(s, 2e-9); });
+  // Odeint at ours' tolerance: twice as accurate, so not a comparison of speed.
+  for (const double tol : {1e-9, 1e-10}) {
+    add("HopSameTol/OdeintDense/" + tolName(tol),
+        [tol](benchmark::State& s) { odeintDense(s, tol, false); });
+  }
+  // The right-hand side not inlined, equal error.
+  for (const double tol : {4e-9, 1e-9, 2.5e-10, 6.25e-11}) {
+    add("HopOpaqueRhs/Cliffhop/" + tolName(tol),
+        [tol](benchmark::State& s) { cliffhopHop(s, tol, true); });
+    add("HopOpaqueRhs/OdeintDense/" + tolName(2.0 * tol),
+        [tol](benchmark::State& s) { odeintDense(s, 2.0 * tol, true); });
+  }
+  add("HopDynamicState/Cliffhop/" + tolName(1e-9),
+      [](benchmark::State& s) { dynamicState(s, 1e-9); });
+  add("ReferenceCrossCheck", referenceCrossCheck);
+}
 
 }  // namespace
+}  // namespace cliffhop_bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cliffhop_bench::registerAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

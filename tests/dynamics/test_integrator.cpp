@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -294,6 +295,57 @@ TEST(Dopri5, CountsRightHandSideCallsAndSteps) {
   EXPECT_EQ(r.rhs_evaluations, 2 + 6 * (r.steps_accepted + r.steps_rejected));
   EXPECT_EQ(r.t, 10.0);
   EXPECT_GT(r.h_next, 0.0);
+}
+
+TEST(Dopri5, StepControllerLogAndExpApproximationsAreAccurate) {
+  // The controller's factor safety err^-expo1 facold^beta is computed as 2^y from log2(err^2)
+  // with inline polynomial approximations; their stated accuracy, over the whole range used.
+  double worst_log2 = 0.0;
+  for (double x = 1e-300; x < 1e300; x *= 1.0007) {
+    worst_log2 = std::max(worst_log2, std::abs(detail::log2Approx(x) - std::log2(x)));
+  }
+  double worst_exp2 = 0.0;
+  for (double y = -1000.0; y < 1000.0; y += 0.00317) {
+    worst_exp2 = std::max(worst_exp2, std::abs(detail::exp2Approx(y) / std::exp2(y) - 1.0));
+  }
+  // err^-0.17 from err^2 (Hairer's exponent 0.2 - 0.75 beta for beta = 0.04), as the
+  // controller forms it.
+  double worst_pow = 0.0;
+  for (double err2 = 1e-300; err2 < 1e300; err2 *= 1.0007) {
+    const double p = detail::exp2Approx(-0.085 * detail::log2Approx(err2));
+    worst_pow = std::max(worst_pow, std::abs(p / std::pow(err2, -0.085) - 1.0));
+  }
+  RecordProperty("log2_abs_error", formatNumber(worst_log2, 3));
+  RecordProperty("exp2_rel_error", formatNumber(worst_exp2, 3));
+  RecordProperty("pow_rel_error", formatNumber(worst_pow, 3));
+  EXPECT_LT(worst_log2, 3.1e-7);
+  EXPECT_LT(worst_exp2, 7.6e-8);
+  EXPECT_LT(worst_pow, 1.5e-7);
+  // Exact at the points where the polynomials' form makes them so.
+  EXPECT_EQ(detail::log2Approx(1.0), 0.0);
+  EXPECT_EQ(detail::log2Approx(0x1p-700), -700.0);
+}
+
+TEST(Dopri5, StepRatioBoundsAreExact) {
+  // fac_max = 1: the controller may never grow the step, not even by the 1e-7 of its
+  // approximate factor (which would compound over the steps). Steps as t_new - t, to the
+  // rounding of t.
+  std::vector<double> steps;
+  DopriOptions o{.rel_tol = 1e-6, .abs_tol = 1e-9};
+  o.h_init = 0.01;
+  o.fac_max = 1.0;
+  const auto r = integrateDopri5(
+      oscillator<Vec2>, 0.0, Vec2{1.0, 0.0}, 10.0, o, {},
+      [&](const DopriDenseOutput<Vec2>& d) { steps.push_back(d.tEnd() - d.tStart()); });
+  ASSERT_EQ(r.status, IntegrationStatus::kReachedEnd);
+  ASSERT_GT(steps.size(), 100u);
+  for (std::size_t i = 0; i + 1 < steps.size(); ++i) {  // the last one may stretch by 1%
+    EXPECT_LE(steps[i], 0.01 * (1.0 + 1e-12)) << i;
+    if (i > 0) {
+      EXPECT_LE(steps[i], steps[i - 1] * (1.0 + 1e-12)) << i;
+    }
+  }
+  EXPECT_EQ(r.steps_rejected, 0);  // 0.01 s is well within the tolerance
 }
 
 TEST(Dopri5, FastTransientIsRejectedThenRecovered) {

@@ -21,6 +21,7 @@
 /// \endcode
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <concepts>
@@ -87,7 +88,8 @@ struct IntegrationResult {
 /// h fac with fac = safety err^(-(0.2 - 0.75 beta)) err_prev^beta clamped to
 /// [fac_min, fac_max], err_prev being the error of the last accepted step (floored at 1e-4);
 /// a PI controller, beta = 0 giving the classic err^(-1/5) rule. After a rejection the step
-/// only shrinks, and the step following a rejection does not grow (Hairer's DOPRI5).
+/// only shrinks, and the step following a rejection does not grow (Hairer's DOPRI5). The
+/// powers are computed to about 1e-7 relative (the bounds fac_min, fac_max exactly).
 struct DopriOptions {
   double rel_tol{1e-9};   ///< relative tolerance per component [-], >= 0
   double abs_tol{1e-12};  ///< absolute tolerance per component [units of the state], >= 0
@@ -196,6 +198,74 @@ inline std::int64_t fixedStepCount(double t0, double t_end, double h) {
   return static_cast<std::int64_t>(n);
 }
 
+/// The number of components of \p x, a constant for fixed-size states.
+template <OdeState State>
+[[nodiscard]] constexpr Eigen::Index stateSize(const State& x) noexcept {
+  if constexpr (State::SizeAtCompileTime != Eigen::Dynamic) {
+    return State::SizeAtCompileTime;
+  } else {
+    return x.size();
+  }
+}
+
+/// out = x + sum_j c_j k_j (the terms added in order), component by component. Plain loops
+/// over the coefficients rather than Eigen expressions: an expression is a tree of function
+/// templates that GCC inlines only while the translation unit's inlining budget lasts
+/// (--param inline-unit-growth), and the integrator must not depend on what else is in its
+/// user's file (GCC vectorises the loop too). \p out may be one of the inputs only if it is
+/// read at the same component it is written.
+template <OdeState State, class... Terms>
+void combine(State& out, const State& x, const Terms&... terms) {
+  const Eigen::Index n = stateSize(x);
+  double* o = out.data();
+  const double* xp = x.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double acc = xp[i];
+    ((acc += terms.first * terms.second[i]), ...);
+    o[i] = acc;
+  }
+}
+
+/// A term c k of combine().
+template <OdeState State>
+[[nodiscard]] std::pair<double, const double*> term(double c, const State& k) noexcept {
+  return {c, k.data()};
+}
+
+/// log2(x) for a positive normal double \p x, to within 3.1e-7 (absolute), branch-free and
+/// without division: x = 2^k z with z in [sqrt(1/2), sqrt(2)) taken from its bits, and
+/// log2(z) = r P(r), r = z - 1, with P of degree 6 fitted to the least maximum error on that
+/// interval, evaluated by Estrin's scheme. For the step-size controller, whose result the
+/// next step waits for: inline, with a shorter dependency chain than a call of std::log.
+[[nodiscard]] inline double log2Approx(double x) noexcept {
+  const auto ix = std::bit_cast<std::uint64_t>(x);
+  constexpr std::uint64_t kSqrtHalf = 0x3fe6a09e667f3bcdULL;  // the bits of sqrt(1/2)
+  const std::uint64_t tmp = ix - kSqrtHalf;
+  const std::int64_t k = static_cast<std::int64_t>(tmp) >> 52;
+  const double r = std::bit_cast<double>(ix - (tmp & (std::uint64_t{0xfff} << 52))) - 1.0;
+  const double r2 = r * r;
+  const double p =
+      ((1.4426997263221818 - 0.72137587137334761 * r) +
+       r2 * (0.48046503192074298 - 0.35896185469377997 * r)) +
+      (r2 * r2) * ((0.29726261595274729 - 0.27269789071900882 * r) + r2 * 0.17063435108949896);
+  return static_cast<double>(k) + r * p;
+}
+
+/// 2^y for |y| < 1000, to within 7.5e-8 (relative), branch-free: 2^n 2^f with n the nearest
+/// integer to y (rounded by adding and subtracting 1.5 2^52) and f in [-1/2, 1/2], 2^f a
+/// degree-5 polynomial fitted to the least maximum relative error. See log2Approx().
+[[nodiscard]] inline double exp2Approx(double y) noexcept {
+  constexpr double kShifter = 0x1.8p52;
+  const double shifted = y + kShifter;  // its low mantissa bits hold n + 2^51
+  const double f = y - (shifted - kShifter);
+  const double scale = std::bit_cast<double>((std::bit_cast<std::uint64_t>(shifted) + 1023) << 52);
+  const double f2 = f * f;
+  const double p = ((1.0000000716546559 + 0.69314696706386475 * f) +
+                    f2 * (0.24022119723933996 + 0.055507132749611112 * f)) +
+                   (f2 * f2) * (0.0096755413306769772 + 0.0013276471519543018 * f);
+  return p * scale;
+}
+
 }  // namespace detail
 
 /// Classic 4th-order Runge–Kutta with fixed steps. Holds its work vectors, so reuse one
@@ -269,6 +339,9 @@ class Rk4 {
 /// step selection, dense output and event location. Integrates forwards or backwards in
 /// time. Holds its work vectors (reuse one instance for many solves of dynamic-size states);
 /// not thread-safe: use one instance per thread.
+///
+/// A step costs 6 calls of the right-hand side and about 30 vector multiply-adds; the state
+/// and the last stage are handed on to the next step by pointer, not copied.
 template <OdeState State>
 class Dopri5 {
  public:
@@ -302,26 +375,41 @@ class Dopri5 {
     resize(x0.size());
     const DopriOptions& o = options_;
     IntegrationResult<State> res;
+    // The state and first stage of the current step, and those of the next one: an accepted
+    // step swaps the pointers (FSAL: the last stage of a step is the first of the next).
+    State* x = &xa_;
+    State* x_new = &xb_;
+    State* k1 = &k1_;
+    State* k7 = &k7_;
     double t = t0;
-    x_ = x0;
-    notifyPoint(observer, t, x_);
+    *x = x0;
+    notifyPoint(observer, t, std::as_const(*x));
     if (t_end == t0) {
       res.t = t;
-      res.x = x_;
+      res.x = *x;
       return res;
     }
     const double dir = t_end > t0 ? 1.0 : -1.0;
-    rhs(t, std::as_const(x_), k1_);
+    rhs(t, std::as_const(*x), *k1);
     res.rhs_evaluations = 1;
     g_.resize(events.size());
-    for (std::size_t i = 0; i < events.size(); ++i) g_[i] = events[i].g(t, x_);
+    for (std::size_t i = 0; i < events.size(); ++i) g_[i] = events[i].g(t, std::as_const(*x));
     candidates_.clear();
     candidates_.reserve(events.size());
 
-    double h = o.h_init > 0.0 ? std::min(o.h_init, o.h_max) : initialStep(rhs, t, dir, res);
-    const double expo1 = 0.2 - 0.75 * o.beta;
+    double h =
+        o.h_init > 0.0 ? std::min(o.h_init, o.h_max) : initialStep(rhs, t, dir, *x, *k1, res);
+    // Hairer's controller: fac11 = err^expo1 and fac = fac11 / facold^beta, the next step
+    // h / fac with fac clamped to [1 / fac_max, 1 / fac_min]. Here as h times safety
+    // err^-expo1 facold^beta clamped to [fac_min, fac_max], on base-2 logarithms of err^2
+    // with detail::log2Approx and detail::exp2Approx (the factor to about 1e-7 relative), no
+    // division: the next step waits for this chain, and it is shorter than std::log and
+    // std::exp (on the hop of bench_integrator, a solve is 6 % faster for it).
+    const double half_expo1 = 0.5 * (0.2 - 0.75 * o.beta);
+    const double log2_safety = std::log2(o.safety);
+    // log2(safety facold^beta), the part of the factor known before the step's error.
+    double log2_gain = log2_safety + o.beta * kLog2FacoldMin;
     const double t_scale = std::max(std::abs(t0), std::abs(t_end));
-    double log_facold = kLogFacoldMin;
     bool reject = false;
     for (;;) {
       if (res.steps_accepted + res.steps_rejected >= o.max_steps) {
@@ -337,24 +425,17 @@ class Dopri5 {
       if (last) h = std::abs(t_end - t);
       const double t_new = last ? t_end : t + dir * h;
       const double hs = last ? t_end - t : dir * h;
-      stages(rhs, t, hs, t_new);
-      xnew_.noalias() = x_ + hs * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
-                                   dopri5::b5 * k5_ + dopri5::b6 * k6_);
-      rhs(t_new, std::as_const(xnew_), k7_);
+      const double err2 = attempt(rhs, t, hs, t_new, *x, *k1, *x_new, *k7);
       res.rhs_evaluations += 6;
-      // Hairer's controller, fac11 = err^expo1 and fac = fac11 / facold^beta, computed on
-      // logarithms: one log and one exp per step instead of two pows.
-      const double err2 = errorNormSquared(hs);
-      const double log_err = 0.5 * std::log(err2);
-      const double log_fac11 = expo1 * log_err;
       if (err2 <= 1.0) {
-        const double fac = std::clamp(std::exp(log_fac11 - o.beta * log_facold) / o.safety,
-                                      1.0 / o.fac_max, 1.0 / o.fac_min);
-        double h_new = h / fac;
-        log_facold = std::max(log_err, kLogFacoldMin);
+        const double log2_err2 = detail::log2Approx(std::max(err2, 1e-300));
+        double h_new = h * std::clamp(detail::exp2Approx(log2_gain - half_expo1 * log2_err2),
+                                      o.fac_min, o.fac_max);
+        log2_gain = log2_safety + o.beta * std::max(0.5 * log2_err2, kLog2FacoldMin);
         ++res.steps_accepted;
         bool dense_built = false;
-        if (!events.empty() && locateEvents(rhs, events, t0, t, hs, t_new, res, dense_built)) {
+        if (!events.empty() &&
+            locateEvents(rhs, events, t0, t, hs, t_new, *x, *x_new, *k1, *k7, res, dense_built)) {
           res.status = IntegrationStatus::kEvent;
           res.h_next = dir * std::min(h, o.h_max);
           if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
@@ -365,12 +446,12 @@ class Dopri5 {
           return res;
         }
         if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
-          if (!dense_built) dense_.build(t, hs, x_, xnew_, k1_, k3_, k4_, k5_, k6_, k7_);
+          if (!dense_built) dense_.build(t, hs, *x, *x_new, *k1, k3_, k4_, k5_, k6_, *k7);
           observer(std::as_const(dense_));
         }
-        notifyPoint(observer, t_new, xnew_);
-        x_.swap(xnew_);
-        k1_.swap(k7_);  // FSAL
+        notifyPoint(observer, t_new, std::as_const(*x_new));
+        std::swap(x, x_new);
+        std::swap(k1, k7);  // FSAL
         t = t_new;
         h_new = std::min(h_new, o.h_max);
         if (reject) h_new = std::min(h_new, h);
@@ -381,13 +462,16 @@ class Dopri5 {
           break;
         }
       } else {
-        h /= std::min(1.0 / o.fac_min, std::exp(log_fac11) / o.safety);
+        // Hairer's h / min(1 / fac_min, fac11 / safety); err^2 is infinite or NaN if the step
+        // left the domain of rhs or overflowed.
+        const double log2_err2 = detail::log2Approx(err2 <= 1e300 ? err2 : 1e300);
+        h *= std::max(o.fac_min, detail::exp2Approx(log2_safety - half_expo1 * log2_err2));
         reject = true;
         ++res.steps_rejected;
       }
     }
     res.t = t;
-    res.x = x_;
+    res.x = *x;
     res.h_next = dir * h;
     return res;
   }
@@ -406,38 +490,39 @@ class Dopri5 {
     const std::int64_t n = detail::fixedStepCount(t0, t_end, h);
     resize(x0.size());
     IntegrationResult<State> res;
-    x_ = x0;
-    notifyPoint(observer, t0, x_);
+    State* x = &xa_;
+    State* x_new = &xb_;
+    *x = x0;
+    notifyPoint(observer, t0, std::as_const(*x));
     const double hs = n > 0 ? (t_end - t0) / static_cast<double>(n) : 0.0;
     double t = t0;
     if (n > 0) {
-      rhs(t, std::as_const(x_), k1_);
+      rhs(t, std::as_const(*x), k1_);
       ++res.rhs_evaluations;
     }
     for (std::int64_t k = 1; k <= n; ++k) {
       const double t_new = k == n ? t_end : t0 + static_cast<double>(k) * hs;
       const double hk = t_new - t;
-      stages(rhs, t, hk, t_new);
-      xnew_.noalias() = x_ + hk * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
-                                   dopri5::b5 * k5_ + dopri5::b6 * k6_);
-      x_.swap(xnew_);
+      stages(rhs, t, hk, t_new, *x, k1_);
+      solution(hk, *x, k1_, *x_new);
+      std::swap(x, x_new);
       t = t_new;
       res.rhs_evaluations += 5;
       if (k < n) {
-        rhs(t, std::as_const(x_), k1_);
+        rhs(t, std::as_const(*x), k1_);
         ++res.rhs_evaluations;
       }
-      notifyPoint(observer, t, x_);
+      notifyPoint(observer, t, std::as_const(*x));
     }
     res.t = t_end;
-    res.x = x_;
+    res.x = *x;
     res.steps_accepted = n;
     return res;
   }
 
  private:
   static constexpr double kEps = std::numeric_limits<double>::epsilon();
-  static constexpr double kLogFacoldMin = -9.210340371976184;  // log(1e-4), Hairer's floor
+  static constexpr double kLog2FacoldMin = -13.287712379549449;  // log2(1e-4), Hairer's floor
 
   struct Candidate {
     double t;
@@ -446,8 +531,8 @@ class Dopri5 {
   };
 
   void resize(Eigen::Index n) {
-    x_.resize(n);
-    xnew_.resize(n);
+    xa_.resize(n);
+    xb_.resize(n);
     xs_.resize(n);
     xe_.resize(n);
     k1_.resize(n);
@@ -467,67 +552,101 @@ class Dopri5 {
     }
   }
 
-  /// Stages 2..6 of a step of size \p h from (\p t, x_), given k1_ = f(t, x_); \p t_new is t+h
-  /// as the caller rounds it (the time of stage 6).
+  /// Stages 2..6 of a step of size \p h from (\p t, \p x), given \p k1 = f(t, x), into
+  /// k2_..k6_; \p t_new is t + h as the caller rounds it (the time of stage 6). Each stage
+  /// argument is x + sum_j (h a_ij) k_j summed from k1 on, so that the stage just computed
+  /// enters last: one multiply-add between a call of \p rhs and the next one's argument.
   template <class Rhs>
-  void stages(Rhs& rhs, double t, double h, double t_new) {
+  void stages(Rhs& rhs, double t, double h, double t_new, const State& x, const State& k1) {
     using namespace dopri5;
-    xs_.noalias() = x_ + (h * a21) * k1_;
+    using detail::combine;
+    using detail::term;
+    combine(xs_, x, term(h * a21, k1));
     rhs(t + c2 * h, std::as_const(xs_), k2_);
-    xs_.noalias() = x_ + h * (a31 * k1_ + a32 * k2_);
+    combine(xs_, x, term(h * a31, k1), term(h * a32, k2_));
     rhs(t + c3 * h, std::as_const(xs_), k3_);
-    xs_.noalias() = x_ + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+    combine(xs_, x, term(h * a41, k1), term(h * a42, k2_), term(h * a43, k3_));
     rhs(t + c4 * h, std::as_const(xs_), k4_);
-    xs_.noalias() = x_ + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+    combine(xs_, x, term(h * a51, k1), term(h * a52, k2_), term(h * a53, k3_), term(h * a54, k4_));
     rhs(t + c5 * h, std::as_const(xs_), k5_);
-    xs_.noalias() = x_ + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+    combine(xs_, x, term(h * a61, k1), term(h * a62, k2_), term(h * a63, k3_), term(h * a64, k4_),
+            term(h * a65, k5_));
     rhs(t_new, std::as_const(xs_), k6_);
   }
 
-  /// Square of Hairer's RMS error norm of the step just computed (infinite if not finite).
-  [[nodiscard]] double errorNormSquared(double h) const {
+  /// The 5th-order solution at the end of the step of size \p h from \p x whose stages are
+  /// \p k1, k3_..k6_, into \p out.
+  void solution(double h, const State& x, const State& k1, State& out) const {
     using namespace dopri5;
-    const double sum =
-        ((h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_)).array() /
-         (options_.abs_tol + options_.rel_tol * x_.cwiseAbs().cwiseMax(xnew_.cwiseAbs()).array()))
-            .square()
-            .sum();
-    const double err2 = sum / static_cast<double>(x_.size());
-    return std::isfinite(err2) ? err2 : std::numeric_limits<double>::infinity();
+    using detail::term;
+    detail::combine(out, x, term(h * b1, k1), term(h * b3, k3_), term(h * b4, k4_),
+                    term(h * b5, k5_), term(h * b6, k6_));
   }
 
-  /// Hairer's HINIT for order 5: a step from the scales of x and f and an estimate of the
-  /// second derivative by one explicit Euler step (one call of \p rhs).
+  /// One attempted step of size \p h from (\p t, \p x) with \p k1 = f(t, x): the stages, the
+  /// 5th-order solution into \p x_new and \p k7 = f(t_new, x_new). Returns the square of
+  /// Hairer's RMS error norm of the step, mean over i of (err_i / sk_i)^2 with err =
+  /// h sum_j e_j k_j and sk_i = abs_tol + rel_tol max(|x_i|, |x_new,i|): infinite or NaN if
+  /// the step overflowed or rhs returned non-finite values.
   template <class Rhs>
-  double initialStep(Rhs& rhs, double t, double dir, IntegrationResult<State>& res) {
+  double attempt(Rhs& rhs, double t, double h, double t_new, const State& x, const State& k1,
+                 State& x_new, State& k7) {
+    using namespace dopri5;
+    stages(rhs, t, h, t_new, x, k1);
+    solution(h, x, k1, x_new);
+    rhs(t_new, std::as_const(x_new), k7);
+    // k7 enters last and the weights 1 / sk do not depend on it: only its term, a square and
+    // the sum wait for the last call of rhs, the rest can be formed while it runs.
+    const Eigen::Index n = detail::stateSize(x);
+    const double atol = options_.abs_tol;
+    const double rtol = options_.rel_tol;
+    const double *xp = x.data(), *xn = x_new.data(), *p1 = k1.data(), *p3 = k3_.data(),
+                 *p4 = k4_.data(), *p5 = k5_.data(), *p6 = k6_.data(), *p7 = k7.data();
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double sk_inv = 1.0 / (atol + rtol * std::max(std::abs(xp[i]), std::abs(xn[i])));
+      const double e =
+          (e1 * p1[i] + e3 * p3[i] + e4 * p4[i] + e5 * p5[i] + e6 * p6[i] + e7 * p7[i]) * sk_inv;
+      sum += e * e;
+    }
+    return sum * (h * h / static_cast<double>(n));
+  }
+
+  /// Hairer's HINIT for order 5: a step from the scales of x and f = \p k1 and an estimate of
+  /// the second derivative by one explicit Euler step (one call of \p rhs).
+  template <class Rhs>
+  double initialStep(Rhs& rhs, double t, double dir, const State& x, const State& k1,
+                     IntegrationResult<State>& res) {
     const DopriOptions& o = options_;
-    const auto sk = o.abs_tol + o.rel_tol * x_.cwiseAbs().array();
-    const double dnf = (k1_.array() / sk).square().sum();
-    const double dny = (x_.array() / sk).square().sum();
+    const auto sk = o.abs_tol + o.rel_tol * x.cwiseAbs().array();
+    const double dnf = (k1.array() / sk).square().sum();
+    const double dny = (x.array() / sk).square().sum();
     double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
     h = std::min(h, o.h_max);
-    xs_.noalias() = x_ + (dir * h) * k1_;
+    xs_.noalias() = x + (dir * h) * k1;
     rhs(t + dir * h, std::as_const(xs_), k2_);
     ++res.rhs_evaluations;
-    const double der2 = std::sqrt(((k2_ - k1_).array() / sk).square().sum()) / h;
+    const double der2 = std::sqrt(((k2_ - k1).array() / sk).square().sum()) / h;
     const double der12 = std::max(der2, std::sqrt(dnf));
     const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
     h = std::min({100.0 * h, h1, o.h_max});
     return std::isfinite(h) && h > 0.0 ? h : 1e-6;
   }
 
-  /// Checks the accepted step [t, t_new] (xnew_, k1_..k7_ filled) for event crossings,
-  /// records the hits in \p res in time order, and returns true if a terminal one stopped the
-  /// integration (res.t and res.x set to it). Builds dense_ if it needs it.
+  /// Checks the accepted step [t, t_new] from \p x to \p x_new (stages \p k1, k2_..k6_,
+  /// \p k7) for event crossings, records the hits in \p res in time order, and returns true if
+  /// a terminal one stopped the integration (res.t and res.x set to it). Builds dense_ if it
+  /// needs it.
   template <class Rhs>
   bool locateEvents(Rhs& rhs, std::span<const Event<State>> events, double t0, double t, double h,
-                    double t_new, IntegrationResult<State>& res, bool& dense_built) {
+                    double t_new, const State& x, const State& x_new, const State& k1,
+                    const State& k7, IntegrationResult<State>& res, bool& dense_built) {
     const DopriOptions& o = options_;
     candidates_.clear();
     for (std::size_t i = 0; i < events.size(); ++i) {
       const Event<State>& ev = events[i];
       const double ga = g_[i];
-      const double gb = ev.g(t_new, xnew_);
+      const double gb = ev.g(t_new, x_new);
       g_[i] = gb;
       const bool rising = ga < 0.0 && gb >= 0.0;
       const bool falling = ga > 0.0 && gb <= 0.0;
@@ -536,7 +655,7 @@ class Dopri5 {
         continue;
       }
       if (!dense_built) {
-        dense_.build(t, h, x_, xnew_, k1_, k3_, k4_, k5_, k6_, k7_);
+        dense_.build(t, h, x, x_new, k1, k3_, k4_, k5_, k6_, k7);
         dense_built = true;
       }
       const auto g_on_step = [&](double tt) {
@@ -560,14 +679,15 @@ class Dopri5 {
       hit.rising = c.rising;
       hit.terminal = events[c.index].terminal;
       if (o.refine_event_state && c.t != t) {
-        // One Dormand–Prince step from (t, x_) to the event time; k1_ is still f(t, x_).
+        // One Dormand–Prince step from (t, x) to the event time; k1 is still f(t, x). It
+        // overwrites k2_..k6_, which the dense output no longer needs.
         const double he = c.t - t;
-        stages(rhs, t, he, c.t);
+        stages(rhs, t, he, c.t, x, k1);
         res.rhs_evaluations += 5;
-        hit.x = x_ + he * (dopri5::b1 * k1_ + dopri5::b3 * k3_ + dopri5::b4 * k4_ +
-                           dopri5::b5 * k5_ + dopri5::b6 * k6_);
+        hit.x.resize(x.size());
+        solution(he, x, k1, hit.x);
       } else {
-        hit.x.resize(x_.size());
+        hit.x.resize(x.size());
         dense_.evaluate(c.t, hit.x);
       }
       res.events.push_back(std::move(hit));
@@ -581,11 +701,11 @@ class Dopri5 {
   }
 
   DopriOptions options_;
-  State x_;     // state at the start of the current step
-  State xnew_;  // 5th-order solution at its end
-  State xs_;    // stage argument
-  State xe_;    // dense output sample for event functions
-  State k1_;
+  State xa_;  // the state at the start and at the end of a step, in turns
+  State xb_;
+  State xs_;  // stage argument
+  State xe_;  // dense output sample for event functions
+  State k1_;  // k1_ and k7_ are the first and last stages, in turns (FSAL)
   State k2_;
   State k3_;
   State k4_;
