@@ -1,6 +1,16 @@
 // Hop optimisation: Ipopt's collocation against NLopt's shooting on the same hops, time per
 // solve and propellant against the closed-form burn-coast (issue 4's target: a 1.27 m Mars hop
 // in at most 10 ms median, within 0.5 % of the closed form).
+//
+// The benchmarks come in groups of one hop each, in this order, so that the table reads side by
+// side:
+//   BM_IpoptMars127       Ipopt, the default: warm start from the rocket-equation guess
+//   BM_IpoptMars127Cold   Ipopt, cold start (Ipopt's default barrier; the same formulation)
+//   BM_NloptMars127       NLopt SLSQP shooting, the cross-check
+// and the same three for a slanted hop (0.8 m across, 1.27 m up). Counters: propellant_g,
+// iterations (Ipopt: iterations of every solve made; NLopt: evaluations), optimal (1 when the
+// status is optimal), and error_vs_closed_form_pct (straight up) or vs_ipopt_pct (the
+// difference from Ipopt's default answer on the same hop).
 #include <benchmark/benchmark.h>
 
 #include "cliffhop/dynamics/burn_coast.hpp"
@@ -25,6 +35,16 @@ double closedForm(const HopRequest& r, double rise) {
       ->propellant;
 }
 
+HopSolution ipoptWarm(const HopRequest& r) { return optimizeHop(r); }
+
+HopSolution ipoptCold(const HopRequest& r) {
+  HopOptimizerOptions o;
+  o.warm_start = false;
+  return optimizeHop(r, o);
+}
+
+HopSolution nlopt(const HopRequest& r) { return optimizeHopShooting(r); }
+
 template <class Solve>
 void runHop(benchmark::State& state, Solve solve, double across, double rise) {
   const HopRequest req = marsHop(across, rise);
@@ -39,25 +59,18 @@ void runHop(benchmark::State& state, Solve solve, double across, double rise) {
   if (across == 0.0) {
     state.counters["error_vs_closed_form_pct"] =
         100.0 * (s.propellant / closedForm(req, rise) - 1.0);
+  } else {
+    state.counters["vs_ipopt_pct"] = 100.0 * (s.propellant / ipoptWarm(req).propellant - 1.0);
   }
 }
 
-void BM_IpoptMars127(benchmark::State& st) {
-  runHop(
-      st, [](const HopRequest& r) { return optimizeHop(r); }, 0.0, 1.27);
-}
-void BM_NloptMars127(benchmark::State& st) {
-  runHop(
-      st, [](const HopRequest& r) { return optimizeHopShooting(r); }, 0.0, 1.27);
-}
-void BM_IpoptMarsSlanted(benchmark::State& st) {
-  runHop(
-      st, [](const HopRequest& r) { return optimizeHop(r); }, 0.8, 1.27);
-}
-void BM_NloptMarsSlanted(benchmark::State& st) {
-  runHop(
-      st, [](const HopRequest& r) { return optimizeHopShooting(r); }, 0.8, 1.27);
-}
+void BM_IpoptMars127(benchmark::State& st) { runHop(st, ipoptWarm, 0.0, 1.27); }
+void BM_IpoptMars127Cold(benchmark::State& st) { runHop(st, ipoptCold, 0.0, 1.27); }
+void BM_NloptMars127(benchmark::State& st) { runHop(st, nlopt, 0.0, 1.27); }
+void BM_IpoptMarsSlanted(benchmark::State& st) { runHop(st, ipoptWarm, 0.8, 1.27); }
+void BM_IpoptMarsSlantedCold(benchmark::State& st) { runHop(st, ipoptCold, 0.8, 1.27); }
+void BM_NloptMarsSlanted(benchmark::State& st) { runHop(st, nlopt, 0.8, 1.27); }
+
 void BM_ReplayMars127(benchmark::State& st) {
   const HopRequest req = marsHop(0.0, 1.27);
   const HopSolution sol = optimizeHop(req);
@@ -70,22 +83,17 @@ void BM_ReplayMars127(benchmark::State& st) {
   st.counters["steps"] = static_cast<double>(rep.steps);
 }
 
-BENCHMARK(BM_IpoptMars127)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_NloptMars127)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_IpoptMarsSlanted)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_NloptMarsSlanted)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+// Five repetitions, aggregates only: the machine is shared, read the medians.
+void repeated(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+
+BENCHMARK(BM_IpoptMars127)->Apply(repeated);
+BENCHMARK(BM_IpoptMars127Cold)->Apply(repeated);
+BENCHMARK(BM_NloptMars127)->Apply(repeated);
+BENCHMARK(BM_IpoptMarsSlanted)->Apply(repeated);
+BENCHMARK(BM_IpoptMarsSlantedCold)->Apply(repeated);
+BENCHMARK(BM_NloptMarsSlanted)->Apply(repeated);
 BENCHMARK(BM_ReplayMars127)->Unit(benchmark::kMillisecond);
 
 }  // namespace

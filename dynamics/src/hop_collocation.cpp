@@ -46,6 +46,27 @@ struct Direction {
   }
 };
 
+// Speed gained [m/s] and distance travelled [m] along the thrust axis, gravity aside, in a
+// full-thrust burn of \p t [s] from mass \p m0 [kg] at mass flow \p mdot [kg/s] and exhaust
+// speed \p c [m/s] (the rocket equation). With eps = mdot t / m0 the fraction burnt:
+// speed -c ln(1 - eps), distance c (m0 / mdot) f(eps), f = eps + (1 - eps) ln(1 - eps), which
+// cancels badly for small eps and is summed as its series there (as in burn_coast.cpp).
+struct RocketBurn {
+  double speed{0.0};
+  double distance{0.0};
+};
+RocketBurn rocketBurn(double m0, double mdot, double c, double t) {
+  const double eps = std::min(mdot * t / m0, 1.0 - 1e-9);
+  double f = 0.0;
+  if (eps < 1e-3) {
+    double term = eps * eps;
+    for (int k = 2; k <= 9; ++k, term *= eps) f += term / (k * (k - 1));
+  } else {
+    f = eps + (1.0 - eps) * std::log1p(-eps);
+  }
+  return {-c * std::log1p(-eps), c * (m0 / mdot) * f};
+}
+
 }  // namespace
 
 const char* toString(HopStatus s) {
@@ -94,6 +115,12 @@ HopCollocation::HopCollocation(const HopRequest& request, const HopMesh& mesh) :
   full_thrust_ = mesh.full_thrust;
   layout(mesh);
   buildGuess();
+  // The cost is the propellant in units of the guess's (a mass fraction of order 1e-3 would
+  // leave its curvature to be swamped by the barrier terms near the bounds): of order one at
+  // the optimum, on every body. A guess that burns nothing falls back on one time unit of
+  // full thrust.
+  const double guess_burnt = 1.0 - guess_(stateVar(n_nodes_ - 1) + 6);
+  objective_scale_ = 1.0 / (guess_burnt > 1e-9 ? guess_burnt : kappa_ * sigma_max_);
 }
 
 void HopCollocation::layout(const HopMesh& mesh) {
@@ -186,10 +213,10 @@ void HopCollocation::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::Vec
   for (int i = 0; i < 7; ++i) {
     xl(i) = xu(i) = (i == 6) ? 1.0 : 0.0;
   }
-  // Touchdown at the target, at or past the apex.
+  // Touchdown at the target, past the apex.
   const int f = stateVar(n_nodes_ - 1);
   for (int i = 0; i < 3; ++i) xl(f + i) = xu(f + i) = delta_hat_(i);
-  xu(f + 5) = 0.0;
+  xu(f + 5) = -req_.limits.descentSpeedMin() / V_;
 
   for (const Phase& p : phases_) {
     xl(p.duration) = 0.0;
@@ -330,12 +357,12 @@ void HopCollocation::nodeHessian(const double* s, const double* w,
 }
 
 double HopCollocation::objective(const Eigen::VectorXd& x) const {
-  return -x(stateVar(n_nodes_ - 1) + 6);
+  return objective_scale_ * (1.0 - x(stateVar(n_nodes_ - 1) + 6));
 }
 
 void HopCollocation::objectiveGradient(const Eigen::VectorXd& /*x*/, Eigen::VectorXd& grad) const {
   grad.setZero(n_vars_);
-  grad(stateVar(n_nodes_ - 1) + 6) = -1.0;
+  grad(stateVar(n_nodes_ - 1) + 6) = -objective_scale_;
 }
 
 void HopCollocation::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) const {
@@ -612,52 +639,84 @@ void HopCollocation::buildGuess() {
   guess_.setZero(n_vars_);
   const double g = g_;
   const double m0 = M_;
-  const double a_max = req_.robot.thruster.thrust_max / m0;
-  const double mdot = req_.robot.thruster.thrust_max / (req_.robot.thruster.isp * kStandardGravity);
+  const double c = req_.robot.thruster.isp * kStandardGravity;  // exhaust speed [m/s]
+  const double mdot = req_.robot.thruster.thrust_max / c;
+  const double t_dry = std::max(0.0, (m0 - req_.robot.dryMass()) / mdot);
+  const bool lifts = req_.robot.thruster.thrust_max > m0 * g;
   const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d delta = req_.target_W - req_.start_W;
 
-  // A constant-direction full-thrust burn (constant-mass approximation) and a coast through
-  // the apex to the target. The apex height H is the rise, or a little above the target for a
-  // level or downward hop, so that the arrival is at or past the apex. With the thrust tilted
-  // by theta towards the target, the vertical motion fixes the burn time and the horizontal
-  // travel fixes theta (bisection: the travel grows with the tilt).
+  // A constant-direction full-thrust burn, its mass falling by the rocket equation, and a coast
+  // through the apex to the target. The apex height H is that of the slowest ballistic arc
+  // through the target (launched on the bisector of the vertical and the line to the target,
+  // impulsiveBound), and at least enough for the arrival to fall at the required descent speed.
+  // With the thrust tilted by theta towards the target, the apex fixes the burn time (bisection:
+  // the apex rises with it) and the horizontal travel fixes theta (bisection: the travel grows
+  // with the tilt). Straight up this is the burn-coast closed form (burn_coast.hpp), the optimum
+  // itself, so that Ipopt may start with a small barrier; tilted, it misses little more than the
+  // optimum's slow turn of the thrust.
   const Eigen::Vector2d dir_h = std::hypot(delta.x(), delta.y()) > 1e-12
                                     ? Eigen::Vector2d(delta.x(), delta.y()).normalized()
                                     : Eigen::Vector2d(1.0, 0.0);
   const double dh = std::hypot(delta.x(), delta.y());
   const double dz = delta.z();
-  double H = std::max(dz, 0.0);
-  if (dz < 0.05 * dh + 1e-3) H += 0.1 * dh + 0.02;
+  const double reach = std::hypot(dz, dh);
+  const double phi = std::atan2(dz, dh);         // elevation of the target
+  const double launch = 0.25 * kPi - 0.5 * phi;  // from the vertical
+  const double descent = req_.limits.descentSpeedMin();
+  double H = 0.5 * (dz + reach) * std::cos(launch) * std::cos(launch);
+  H = std::max({H, dz + 0.5 * descent * descent / g, 0.02});
   struct Arc {
-    double tb, t_up, t_dn, travel;
+    double tb{0.0}, t_up{0.0}, t_dn{0.0}, travel{0.0};
+    RocketBurn burn{};
   };
-  auto arc = [&](double theta) {
-    const double az = a_max * std::cos(theta) - g, ah = a_max * std::sin(theta);
-    Arc a{};
-    a.tb = std::sqrt(2.0 * H / (az * (1.0 + az / g)));
-    a.t_up = az * a.tb / g;
+  auto arcWithBurn = [&](double theta, double tb) {
+    Arc a;
+    a.tb = tb;
+    a.burn = rocketBurn(m0, mdot, c, tb);
+    const double vz = std::cos(theta) * a.burn.speed - g * tb;
+    a.t_up = std::max(vz, 0.0) / g;
     a.t_dn = std::sqrt(2.0 * std::max(H - dz, 0.0) / g);
-    a.travel = 0.5 * ah * a.tb * a.tb + ah * a.tb * (a.t_up + a.t_dn);
+    a.travel = std::sin(theta) * (a.burn.distance + a.burn.speed * (a.t_up + a.t_dn));
     return a;
   };
+  auto arc = [&](double theta) {
+    auto apex = [&](double tb) {
+      const Arc a = arcWithBurn(theta, tb);
+      const double vz = g * a.t_up;
+      return std::cos(theta) * a.burn.distance - 0.5 * g * tb * tb + 0.5 * vz * vz / g;
+    };
+    double lo = 0.0, hi = t_dry;
+    if (apex(hi) > H) {
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (apex(mid) < H ? lo : hi) = mid;
+      }
+    }
+    return arcWithBurn(theta, 0.5 * (lo + hi));
+  };
   double theta = 0.0;
-  if (a_max > g && dh > 0.0) {
-    double lo = 0.0, hi = std::acos(std::min(1.0, g / a_max)) * 0.999;
+  const double a0 = req_.robot.thruster.thrust_max / m0;
+  if (lifts && dh > 0.0) {
+    double lo = 0.0, hi = std::acos(std::min(1.0, g / a0)) * 0.999;
     for (int i = 0; i < 60; ++i) {
       theta = 0.5 * (lo + hi);
       (arc(theta).travel < dh ? lo : hi) = theta;
     }
     theta = 0.5 * (lo + hi);
   }
-  const Arc best = a_max > g ? arc(theta) : Arc{0.0, 0.0, 0.0, 0.0};
+  const Arc best = lifts ? arc(theta) : Arc{};
   const double tb = best.tb;
   const double tc = std::max(best.t_up + best.t_dn, 0.05);
   const Eigen::Vector3d u(std::sin(theta) * dir_h.x(), std::sin(theta) * dir_h.y(),
                           std::cos(theta));
-  const Eigen::Vector3d r_b = 0.5 * (a_max * u - g * ez) * tb * tb;
-  const Eigen::Vector3d v_b = (a_max * u - g * ez) * tb;
-  const Eigen::Vector3d acc = a_max * u - g * ez;
+  auto burnState = [&](double t, Eigen::Vector3d& r, Eigen::Vector3d& v) {
+    const RocketBurn b = rocketBurn(m0, mdot, c, t);
+    r = b.distance * u - 0.5 * g * t * t * ez;
+    v = b.speed * u - g * t * ez;
+  };
+  Eigen::Vector3d r_b, v_b;
+  burnState(tb, r_b, v_b);
   const double alpha = std::atan2(u.x(), u.z());
   const double beta = std::asin(std::clamp(u.y(), -1.0, 1.0));
   const double mb = std::max(m0 - mdot * tb, req_.robot.dryMass());
@@ -676,17 +735,19 @@ void HopCollocation::buildGuess() {
     for (int k = 0; k <= p.intervals; ++k) {
       const double t = T * k / p.intervals;
       if (burn) {
-        setNode(p.first_node + k, 0.5 * acc * t * t, acc * t, m0 - mdot * t);
+        Eigen::Vector3d r, v;
+        burnState(t, r, v);
+        setNode(p.first_node + k, r, v, m0 - mdot * t);
       } else if (coast) {
         setNode(p.first_node + k, r_b + v_b * t - 0.5 * g * t * t * ez, v_b - g * t * ez, mb);
       } else {
         setNode(p.first_node + k, delta, v_b - g * tc * ez, mb);
       }
       if (p.powered) {
-        const int c = controlVar(p, k);
-        guess_(c) = (burn || full_thrust_) ? sigma_max_ : 0.0;
-        guess_(c + 1) = alpha;
-        guess_(c + 2) = beta;
+        const int cv = controlVar(p, k);
+        guess_(cv) = (burn || full_thrust_) ? sigma_max_ : 0.0;
+        guess_(cv + 1) = alpha;
+        guess_(cv + 2) = beta;
       }
     }
   }

@@ -1,5 +1,6 @@
 #include "cliffhop/dynamics/hop_optimizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -26,6 +27,12 @@ double impulsiveBound(const HopRequest& r) {
 }
 
 namespace {
+
+// A hop whose guess lands faster than this many times the touchdown limit is solved with a
+// braking burn first. A heuristic of the order of the attempts only, not of the answer; a hop
+// 3 m across and 5 m up on Mars lands its guess at 1.5 times the limit and still has a
+// coast-only optimum.
+constexpr double kBrakeFirst = 1.75;
 
 // Why the request cannot be met without solving anything; empty when it may be feasible.
 std::string whyInfeasible(const HopRequest& r, HopStatus& status) {
@@ -76,31 +83,73 @@ HopSolution precheckHop(const HopRequest& request, std::string solver) {
 HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
   HopSolution sol = precheckHop(request, "ipopt");
   if (!sol.reason.empty()) return sol;
+  int iterations = 0;
+  double solve_time = 0.0;
+  auto solve = [&](const HopCollocation& nlp, const IpoptSettings& settings) {
+    NlpResult r = solveWithIpopt(nlp, settings);
+    iterations += r.iterations;
+    solve_time += r.solve_time_s;
+    return r;
+  };
+  auto solved = [](const NlpResult& r) {
+    return r.status == NlpStatus::kSolved || r.status == NlpStatus::kSolvedAcceptable;
+  };
+  auto brakingMesh = [&] {
+    HopMesh braking = options.mesh;
+    braking.brake_intervals = 3;
+    return braking;
+  };
+  auto braked = [&](const HopCollocation& retry, const NlpResult& r2) {
+    HopSolution decoded = retry.decode(r2.x);
+    decoded.solver = sol.solver;
+    decoded.impulsive_bound = sol.impulsive_bound;
+    decoded.iterations = iterations;
+    decoded.solve_time_s = solve_time;
+    decoded.status = HopStatus::kOptimal;
+    return decoded;
+  };
   HopCollocation nlp(request, options.mesh);
-  NlpResult r = solveWithIpopt(nlp, options.ipopt);
+  // When even the guess's coast, the slowest ballistic arc through the target, lands much too
+  // fast (a level or downward hop), no coast-only hop will do: the braking burn comes first,
+  // instead of after the hundred iterations it takes Ipopt to prove the coast-only hop
+  // infeasible. The braking mesh holds every coast-only hop too.
+  const bool brake_first =
+      options.mesh.brake_intervals == 0 && nlp.decode(nlp.initialGuess()).touchdown_speed >
+                                               kBrakeFirst * request.limits.touchdown_speed_max;
+  if (brake_first) {
+    HopCollocation retry(request, brakingMesh());
+    const NlpResult r2 = solve(retry, options.ipopt);
+    if (solved(r2)) return braked(retry, r2);
+  }
+  NlpResult r;
+  bool cold = true;
+  if (options.warm_start) {
+    // The guess is near the optimum for most hops: a small barrier keeps Ipopt near it, where
+    // Ipopt's default (mu 0.1, bound_push 0.01) first leads the iterates along the central path
+    // far from it, and some twenty iterations bring them back. A warm start that finds the
+    // coast-only hop infeasible goes straight to the braking burn, whose mesh holds every
+    // coast-only hop too.
+    IpoptSettings warm = options.ipopt;
+    warm.warm_start = true;
+    warm.mu_init = options.warm_mu_init;
+    warm.max_iterations = std::min(options.warm_iterations, options.ipopt.max_iterations);
+    r = solve(nlp, warm);
+    cold = !solved(r) && r.status != NlpStatus::kInfeasible;
+  }
+  if (cold) r = solve(nlp, options.ipopt);
   // A hop that cannot arrive slowly enough on a coast alone gets a braking burn.
   if ((r.status == NlpStatus::kInfeasible || r.status == NlpStatus::kFailed ||
        r.status == NlpStatus::kIterationLimit) &&
-      options.mesh.brake_intervals == 0) {
-    HopMesh braking = options.mesh;
-    braking.brake_intervals = 3;
-    HopCollocation retry(request, braking);
-    const NlpResult r2 = solveWithIpopt(retry, options.ipopt);
-    if (r2.status == NlpStatus::kSolved || r2.status == NlpStatus::kSolvedAcceptable) {
-      HopSolution decoded = retry.decode(r2.x);
-      decoded.solver = sol.solver;
-      decoded.impulsive_bound = sol.impulsive_bound;
-      decoded.iterations = r.iterations + r2.iterations;
-      decoded.solve_time_s = r.solve_time_s + r2.solve_time_s;
-      decoded.status = HopStatus::kOptimal;
-      return decoded;
-    }
+      options.mesh.brake_intervals == 0 && !brake_first) {
+    HopCollocation retry(request, brakingMesh());
+    const NlpResult r2 = solve(retry, options.ipopt);
+    if (solved(r2)) return braked(retry, r2);
   }
   HopSolution decoded = nlp.decode(r.x);
   decoded.solver = sol.solver;
   decoded.impulsive_bound = sol.impulsive_bound;
-  decoded.iterations = r.iterations;
-  decoded.solve_time_s = r.solve_time_s;
+  decoded.iterations = iterations;
+  decoded.solve_time_s = solve_time;
   switch (r.status) {
     case NlpStatus::kSolved:
     case NlpStatus::kSolvedAcceptable:

@@ -129,7 +129,7 @@ class Shooting {
     const Eigen::Vector3d v = end.v / V_;
     const double vmax = req_.limits.touchdown_speed_max / V_;
     int k = 0;
-    ineq[k++] = v.z();
+    ineq[k++] = v.z() + req_.limits.descentSpeedMin() / V_;  // past the apex
     ineq[k++] = v.squaredNorm() - vmax * vmax;
     const double rate = req_.robot.wheels.momentum_max / req_.robot.inertia * tau_;
     for (int i : {2, 4}) {

@@ -177,6 +177,14 @@ std::mutex& ipoptMutex() {
   return m;
 }
 
+// Ipopt's registry of its options, built once: registering them costs a warm hop solve 5 % and
+// destroying them as much again. Every solve runs on a clone, which shares the registry and
+// the journalist and starts from an empty list of options (this one never solves or holds any).
+Ipopt::IpoptApplication& prototypeApplication() {
+  static const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  return *app;
+}
+
 double violation(const Nlp& nlp, const Eigen::VectorXd& x) {
   const int n = nlp.numVariables();
   const int m = nlp.numConstraints();
@@ -203,7 +211,7 @@ NlpResult solveWithIpopt(const Nlp& nlp, const IpoptSettings& settings) {
   (void)malloc_tuned;
 
   Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = prototypeApplication().clone();
   auto& o = *app->Options();
   o.SetIntegerValue("print_level", settings.print_level);
   o.SetStringValue("sb", "yes");
@@ -216,6 +224,7 @@ NlpResult solveWithIpopt(const Nlp& nlp, const IpoptSettings& settings) {
   o.SetIntegerValue("mumps_mem_percent", 100);
   o.SetIntegerValue("mumps_scaling", 0);
   o.SetIntegerValue("mumps_permuting_scaling", 0);
+  o.SetIntegerValue("min_refinement_steps", settings.min_refinement_steps);
   if (settings.warm_start) {
     o.SetNumericValue("mu_init", settings.mu_init);
     o.SetNumericValue("bound_push", 1e-6);

@@ -4,6 +4,8 @@
 
 #include <map>
 
+#include "cliffhop/dynamics/burn_coast.hpp"
+
 namespace cliffhop::dynamics {
 namespace {
 
@@ -77,14 +79,16 @@ void checkDerivatives(const HopRequest& req, const HopMesh& mesh, int exact_rows
   }
   EXPECT_LT(worst_h, 1e-5) << "Hessian vs differences of the Jacobian";
 
-  // Objective gradient.
+  // Objective gradient (the cost is scaled to be of order one at the optimum: its gradient in
+  // the final mass is large, and the check relative).
   Eigen::VectorXd grad(n);
   nlp.objectiveGradient(x, grad);
   for (int j = 0; j < n; ++j) {
     Eigen::VectorXd xp = x, xm = x;
     xp(j) += 1e-6;
     xm(j) -= 1e-6;
-    EXPECT_NEAR((nlp.objective(xp) - nlp.objective(xm)) / 2e-6, grad(j), 1e-8);
+    EXPECT_NEAR((nlp.objective(xp) - nlp.objective(xm)) / 2e-6, grad(j),
+                1e-8 * std::max(1.0, std::abs(grad(j))));
   }
 }
 
@@ -135,10 +139,41 @@ TEST(HopCollocation, GuessMeetsTheEndsAndBounds) {
     EXPECT_GE(x(i), xl(i) - 1e-9) << i;
     EXPECT_LE(x(i), xu(i) + 1e-9) << i;
   }
-  // A straight-up guess is nearly dynamically consistent (constant-mass approximation).
+  // A straight-up guess is the burn-coast closed form, dynamically consistent but for the
+  // trapezoidal rule's error in the burn.
   Eigen::VectorXd g(m);
   nlp.constraints(x, g);
-  EXPECT_LT(g.head(7 * 10).cwiseAbs().maxCoeff(), 0.02);
+  EXPECT_LT(g.head(7 * 10).cwiseAbs().maxCoeff(), 2e-5);
+}
+
+TEST(HopCollocation, GuessStraightUpIsTheBurnCoastClosedForm) {
+  // The guess burns by the rocket equation: straight up it is the burn-coast hop whose apex lies
+  // the required descent's fall above the target, so that it touches down at that speed.
+  const HopRequest req = marsHop({0.0, 0.15, 1.27});
+  const HopCollocation nlp(req, HopMesh{});
+  const HopSolution guess = nlp.decode(nlp.initialGuess());
+  const double v = req.limits.descentSpeedMin();
+  const auto ref = burnCoastForRise(req.robot.mass, req.robot.thruster.thrust_max,
+                                    req.robot.thruster.isp, 3.71, 1.27 + v * v / (2 * 3.71));
+  ASSERT_TRUE(ref);
+  EXPECT_NEAR(guess.burn_time / ref->burn_time, 1.0, 1e-9);
+  EXPECT_NEAR(guess.propellant / ref->propellant, 1.0, 1e-9);
+  EXPECT_NEAR(guess.nodes.back().v_W.z(), -v, 1e-9);
+}
+
+TEST(HopCollocation, GuessDefectsAreTheTrapezoidalRulesOnly) {
+  // Exact states at the nodes leave only the trapezoidal rule's local error in the defects,
+  // third order in the interval: doubling the burn's intervals shrinks the worst defect by
+  // about eight (four would mean a first-order inconsistency left in the guess).
+  auto worstDefect = [](int burn_intervals) {
+    const HopCollocation nlp(marsHop({0.8, 0.15, 1.27}), HopMesh{burn_intervals, 4, 0});
+    Eigen::VectorXd g(nlp.numConstraints());
+    nlp.constraints(nlp.initialGuess(), g);
+    return g.head(7 * (burn_intervals + 4)).cwiseAbs().maxCoeff();
+  };
+  const double coarse = worstDefect(6), fine = worstDefect(12);
+  EXPECT_GT(coarse, 0.0);
+  EXPECT_GT(coarse / fine, 6.0) << coarse << " " << fine;
 }
 
 TEST(HopSolution, ThrustIsPiecewiseLinearAndSwitchesAtRepeatedTimes) {

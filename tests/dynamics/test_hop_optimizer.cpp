@@ -51,6 +51,98 @@ TEST(HopOptimizer, NeverBelowTheImpulsiveBound) {
   }
 }
 
+TEST(HopOptimizer, ArrivesFallingAtTheDescentSpeed) {
+  // Straight up with a required descent v at touchdown, the least propellant is the burn-coast
+  // whose apex lies v^2 / 2g above the target (energy), and the arrival is at exactly v.
+  HopRequest req = straightUp(1.27);
+  req.limits.descent_speed_min = 0.3;
+  const HopSolution s = optimizeHop(req);
+  ASSERT_EQ(s.status, HopStatus::kOptimal) << s.reason;
+  EXPECT_NEAR(s.nodes.back().v_W.z(), -0.3, 1e-6);
+  const double g = 3.71;
+  const auto ref = burnCoastForRise(req.robot.mass, req.robot.thruster.thrust_max,
+                                    req.robot.thruster.isp, g, 1.27 + 0.09 / (2 * g));
+  const auto apex = burnCoastForRise(req.robot.mass, req.robot.thruster.thrust_max,
+                                     req.robot.thruster.isp, g, 1.27);
+  ASSERT_TRUE(ref && apex);
+  EXPECT_NEAR(s.propellant / ref->propellant, 1.0, 1e-4);
+  EXPECT_GT(s.propellant / apex->propellant, 1.002);  // distinguishably dearer than at the apex
+}
+
+TEST(HopOptimizer, WarmAndColdStartsFindTheSameHop) {
+  // The warm start (the default) changes how Ipopt starts, not what it finds: straight up,
+  // slanted, a hop through an approach cone, and a level hop that needs a braking burn.
+  HopRequest cone = straightUp(0.5);
+  cone.target_W = Eigen::Vector3d(1.0, 0.15, 0.5);
+  cone.limits.approach_min_deg = 10.0;
+  cone.limits.approach_max_deg = 60.0;
+  HopRequest level = straightUp(0.0);
+  level.target_W = Eigen::Vector3d(2.0, 0.15, 0.0);
+  HopRequest slanted = straightUp(1.27);
+  slanted.target_W.x() = 0.8;
+  HopOptimizerOptions cold;
+  cold.warm_start = false;
+  for (const HopRequest& req : {straightUp(1.27), slanted, cone, level}) {
+    const HopSolution w = optimizeHop(req);
+    const HopSolution c = optimizeHop(req, cold);
+    ASSERT_EQ(w.status, HopStatus::kOptimal) << w.reason;
+    ASSERT_EQ(c.status, HopStatus::kOptimal) << c.reason;
+    EXPECT_NEAR(w.propellant / c.propellant, 1.0, 1e-6) << req.target_W.transpose();
+    EXPECT_NEAR(w.flight_time / c.flight_time, 1.0, 1e-4) << req.target_W.transpose();
+    EXPECT_LE(w.touchdown_speed, req.limits.touchdown_speed_max + 1e-6);
+  }
+}
+
+TEST(HopOptimizer, AWarmStartThatStallsFallsBackOnTheColdStart) {
+  // One iteration cannot converge: the answer is the cold start's, and the iterations count both.
+  const HopRequest req = straightUp(1.27);
+  HopOptimizerOptions stalled;
+  stalled.warm_iterations = 1;
+  HopOptimizerOptions cold;
+  cold.warm_start = false;
+  const HopSolution s = optimizeHop(req, stalled);
+  const HopSolution c = optimizeHop(req, cold);
+  ASSERT_EQ(s.status, HopStatus::kOptimal) << s.reason;
+  EXPECT_DOUBLE_EQ(s.propellant, c.propellant);
+  EXPECT_EQ(s.iterations, c.iterations + 1);
+}
+
+TEST(HopOptimizer, ALevelHopBrakes) {
+  // The slowest coast to a target 2 m across lands at about 2.6 m/s: the hop brakes before
+  // touchdown, and is the hop the braking mesh alone finds.
+  HopRequest req = straightUp(0.0);
+  req.target_W = Eigen::Vector3d(2.0, 0.15, 0.0);
+  const HopSolution s = optimizeHop(req);
+  ASSERT_EQ(s.status, HopStatus::kOptimal) << s.reason;
+  EXPECT_LE(s.touchdown_speed, req.limits.touchdown_speed_max + 1e-6);
+  EXPECT_GT(s.nodes.back().thrust_W.norm(), 0.0);  // thrusting at touchdown: braking
+  HopOptimizerOptions braking;
+  braking.mesh.brake_intervals = 3;
+  const HopSolution b = optimizeHop(req, braking);
+  ASSERT_EQ(b.status, HopStatus::kOptimal) << b.reason;
+  EXPECT_NEAR(s.propellant / b.propellant, 1.0, 1e-6);
+}
+
+TEST(HopOptimizer, IpoptOptionsOfOneSolveDoNotReachTheNext) {
+  // Every solve runs on a clone of one Ipopt application: an option given to one solve, valid
+  // or not, must not reach the next.
+  const HopRequest req = straightUp(1.27);
+  const HopSolution before = optimizeHop(req);
+  HopOptimizerOptions unknown;
+  unknown.ipopt.options = {{"no_such_option", "1"}};
+  const HopSolution bad = optimizeHop(req, unknown);
+  EXPECT_EQ(bad.status, HopStatus::kNotConverged);
+  EXPECT_NE(bad.reason.find("no_such_option"), std::string::npos) << bad.reason;
+  HopOptimizerOptions capped;
+  capped.ipopt.options = {{"max_iter", "1"}};
+  capped.mesh.brake_intervals = 3;  // no retry: the one capped solve
+  EXPECT_EQ(optimizeHop(req, capped).status, HopStatus::kNotConverged);
+  const HopSolution after = optimizeHop(req);
+  ASSERT_EQ(after.status, HopStatus::kOptimal) << after.reason;
+  EXPECT_EQ(after.iterations, before.iterations);
+  EXPECT_DOUBLE_EQ(after.propellant, before.propellant);
+}
+
 TEST(HopOptimizer, ThrustToWeightOfOneIsInfeasibleAndSaysSo) {
   HopRequest req = straightUp(1.0);
   req.robot.thruster.thrust_max = req.robot.mass * 3.71;

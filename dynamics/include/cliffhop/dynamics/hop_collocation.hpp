@@ -10,6 +10,11 @@
 /// [0, T_max] and the two angles of its direction, u = (cos b sin a, sin b, cos b cos a), whose
 /// rates the reaction wheels bound (a linear constraint per interval). A coast has no controls;
 /// in uniform gravity the trapezoidal rule is exact on it.
+///
+/// The cost is the propellant in units of the initial guess's, of order one at the optimum. The
+/// guess (\ref initialGuess) is a full-thrust burn in one direction by the rocket equation and a
+/// coast: straight up, the burn-coast closed form, which a warm-started Ipopt refines in a few
+/// iterations (docs/hop-optimisation.md).
 
 #include <vector>
 
@@ -109,11 +114,12 @@ class HopCollocation final : public Nlp {
 
   // Scales and nondimensional constants.
   double L_{1.0}, tau_{1.0}, M_{1.0}, g_{1.0}, V_{1.0}, F_{1.0};
-  double kappa_{0.0};      // mass flow per unit nondimensional thrust
-  double sigma_max_{0.0};  // T_max / (M g)
-  double rate_max_{0.0};   // slew rate limit (wheel momentum), nondimensional
-  double accel_max_{0.0};  // slew acceleration limit (wheel torque), nondimensional
-  double mass_min_{0.0};   // dry mass / M
+  double kappa_{0.0};            // mass flow per unit nondimensional thrust
+  double sigma_max_{0.0};        // T_max / (M g)
+  double rate_max_{0.0};         // slew rate limit (wheel momentum), nondimensional
+  double accel_max_{0.0};        // slew acceleration limit (wheel torque), nondimensional
+  double mass_min_{0.0};         // dry mass / M
+  double objective_scale_{1.0};  // 1 / the guess's propellant fraction
   bool full_thrust_{true};
   Eigen::Vector3d delta_hat_{Eigen::Vector3d::Zero()};  // (target - start) / L
   Eigen::VectorXd guess_;

@@ -14,7 +14,14 @@ namespace cliffhop::dynamics {
 /// Options of the Ipopt hop optimiser.
 struct HopOptimizerOptions {
   HopMesh mesh{};
-  IpoptSettings ipopt{};
+  IpoptSettings ipopt{};  ///< the settings of every solve; a warm start overrides three of them
+  /// Start the first solve from the collocation's rocket-equation guess (the optimum itself
+  /// for a hop straight up) with a small barrier, \ref warm_mu_init, for at most
+  /// \ref warm_iterations iterations; a hop that does not converge so is solved again from
+  /// Ipopt's usual cold start. False: the cold start only (for comparison).
+  bool warm_start{true};
+  double warm_mu_init{1e-8};  ///< initial barrier parameter of the warm start
+  int warm_iterations{20};    ///< iterations the warm start may take before the cold start
 };
 
 /// Propellant of the ideal impulsive hop from start to target [kg]: one kick of the slowest
@@ -29,8 +36,10 @@ struct HopOptimizerOptions {
 /// (a non-empty reason means: return this, do not solve).
 [[nodiscard]] HopSolution precheckHop(const HopRequest& request, std::string solver);
 
-/// Optimise one hop with Ipopt; a hop that cannot arrive slowly enough on a coast is tried
-/// again with a braking burn. Never throws for an infeasible hop: the status says so.
+/// Optimise one hop with Ipopt: warm-started, then (if that fails) cold-started; a hop that
+/// cannot arrive slowly enough on a coast is tried again with a braking burn. The iterations
+/// and solve time of the answer add up every solve made. Never throws for an infeasible hop:
+/// the status says so.
 [[nodiscard]] HopSolution optimizeHop(const HopRequest& request,
                                       const HopOptimizerOptions& options = {});
 

@@ -3,6 +3,7 @@
 /// What a hop must do: from one grip to another on the wall, with the robot it has, under the
 /// body's gravity, within the limits its spines and wheels set.
 
+#include <algorithm>
 #include <functional>
 #include <optional>
 
@@ -22,6 +23,13 @@ struct ClearanceQuery {
 /// The constraints a hop's ends and arc must meet.
 struct HopLimits {
   double touchdown_speed_max{1.0};  ///< fastest arrival the spines survive [m/s]
+  /// Slowest downward speed at touchdown [m/s]; at most half of touchdown_speed_max counts (see
+  /// \ref descentSpeedMin). The spines engage only under a downward drag, so a hop arrives past
+  /// the apex of its arc. Asking for a little more than "at or past the apex" also keeps the
+  /// straight-up optimum, which would touch down exactly at its apex, off a degenerate bound on
+  /// which Ipopt converges only linearly; 1 mm/s costs 0.13 um more rise (0.27 ms more flight)
+  /// on Mars.
+  double descent_speed_min{0.001};
   /// Extra clearance of the sphere's surface from the terrain in mid-flight [m]; it tapers to
   /// zero at both ends, where the robot touches the wall.
   double clearance_margin{0.0};
@@ -31,11 +39,17 @@ struct HopLimits {
   std::optional<double> approach_max_deg{};
   double flight_time_min{0.05};   ///< shortest hop considered [s]
   double flight_time_max{600.0};  ///< longest hop considered [s]
+
+  /// The downward speed at touchdown that is required [m/s].
+  [[nodiscard]] double descentSpeedMin() const {
+    return std::max(0.0, std::min(descent_speed_min, 0.5 * touchdown_speed_max));
+  }
 };
 
 /// One hop from \ref start_W to \ref target_W (robot centres, wall frame: x along the wall,
-/// y out of it, z up). The robot is at rest at the start and must arrive at or past the apex of
-/// its arc (vertical speed <= 0), since the spines engage only under a downward drag.
+/// y out of it, z up). The robot is at rest at the start and must arrive past the apex of its
+/// arc (falling at HopLimits::descentSpeedMin() at least), since the spines engage only under a
+/// downward drag.
 struct HopRequest {
   Eigen::Vector3d start_W{Eigen::Vector3d::Zero()};   ///< robot centre at take-off [m]
   Eigen::Vector3d target_W{Eigen::Vector3d::Zero()};  ///< robot centre at touchdown [m]

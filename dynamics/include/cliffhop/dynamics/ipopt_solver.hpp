@@ -20,7 +20,11 @@ struct IpoptSettings {
   bool exact_hessian{true};  ///< false: limited-memory quasi-Newton
   bool warm_start{false};    ///< start from a good guess: small initial barrier
   double mu_init{0.1};       ///< initial barrier parameter (used when warm_start)
-  int print_level{0};        ///< 0 silent ... 12 verbose
+  /// Iterative refinement steps of every linear solve even when its residual is already small
+  /// (Ipopt's min_refinement_steps; Ipopt's default 1 costs one more MUMPS back-solve per
+  /// iteration). Steps whose residual is too large are refined either way.
+  int min_refinement_steps{0};
+  int print_level{0};  ///< 0 silent ... 12 verbose
   /// Further Ipopt options by name, e.g. {"mu_strategy", "adaptive"}; the value is converted to
   /// the option's registered type. An unknown name or a bad value fails the solve with a message.
   std::vector<std::pair<std::string, std::string>> options{};
