@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
     req.runCount = static_cast<unsigned int>(runs);
     req.displayProgress = false;
     req.simplify = false;
+    req.saveConsoleOutput = false;  // no <host>_<time>.console in the working directory
     std::cerr << "bench_planners: " << c.name << ", " << runs << " runs of "
               << planner::ompl_climb::plannerNames().size() << " planners, " << seconds
               << " s each ...\n";

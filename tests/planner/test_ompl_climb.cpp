@@ -270,6 +270,7 @@ TEST(ClimbPlanners, BenchmarkWritesALogPlannerArenaReads) {
   req.runCount = 2;
   req.displayProgress = false;
   req.simplify = false;
+  req.saveConsoleOutput = false;  // no <host>_<time>.console in the working directory
   bench.benchmark(req);
   const auto dir = std::filesystem::temp_directory_path() / "cliffhop_bench_test";
   std::filesystem::create_directories(dir);
