@@ -11,6 +11,7 @@ add_executable(cliffhop
   cliffhop/cmd_plan.cpp
   cliffhop/cmd_simulate.cpp
   cliffhop/cmd_terrain.cpp
+  cliffhop/cmd_tradestudy.cpp
   cliffhop/replay.cpp
   cliffhop/web_page.cpp)
 target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::build_flags)

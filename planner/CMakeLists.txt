@@ -6,7 +6,7 @@ cliffhop_add_module(NAME planner
     src/scenario_io.cpp
     src/montecarlo.cpp
     src/tether_load_model.cpp
-    src/budget.cpp
+    src/budget.cpp src/gait_optimizer.cpp
     src/hop_cost_model.cpp
     src/plan.cpp
     src/site_source.cpp
@@ -23,5 +23,6 @@ cliffhop_add_module(NAME planner
     src/ompl/stance_search_planner.cpp
     src/ompl/climb_setup.cpp
     src/terrain_sites.cpp
+    src/trade_study.cpp
   PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json cliffhop_ext::ompl
-  PRIVATE_DEPS yaml-cpp Threads::Threads)
+  PRIVATE_DEPS yaml-cpp Threads::Threads NLopt::nlopt)

@@ -1,13 +1,20 @@
 // `cliffhop budget`: how far the formation climbs on the propellant it carries, and how long
 // it takes, for the paper's fixed gait; counted as the paper does and with each hop at the
-// robot's actual mass.
+// robot's actual mass; then the gait (hop rise, throttle, robots hopping at once) that climbs
+// highest within the stances' constraints (planner/gait_optimizer.hpp), and why.
 
+#include <array>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "cli.hpp"
+#include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/burn_coast.hpp"
 #include "cliffhop/planner/budget.hpp"
+#include "cliffhop/planner/gait_optimizer.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
@@ -28,6 +35,163 @@ nlohmann::ordered_json toJson(const planner::ClimbBudget& b) {
   return j;
 }
 
+nlohmann::ordered_json toJson(const planner::GaitChoice& c) {
+  nlohmann::ordered_json j;
+  j["feasible"] = c.budget.feasible;
+  if (!c.budget.feasible) j["reason"] = c.budget.reason;
+  j["climb_m"] = c.budget.climb;
+  j["time_s"] = c.budget.time;
+  j["hop_rise_m"] = c.gait.hop_rise;
+  j["throttle"] = c.gait.throttle;
+  j["hop_at_once"] = c.gait.hop_at_once;
+  j["dwell_s"] = c.gait.dwell;
+  j["hops_per_robot"] = c.budget.hops_per_robot;
+  j["hop_time_s"] = c.budget.hop_time;
+  j["first_hop_propellant_kg"] = c.budget.first_hop_propellant;
+  j["propellant_left_kg"] = c.budget.propellant_left;
+  j["final_mass_kg"] = c.budget.final_mass;
+  j["rise_bound_m"] = c.bound.rise_max;
+  j["rise_bound_limit"] = planner::toString(c.bound.limit);
+  j["rise_bound_reason"] = c.bound.reason;
+  j["rise_bound_at_rest_m"] = c.bound.rise_max_at_rest;
+  j["rise_bound_at_rest_limit"] = planner::toString(c.bound.limit_at_rest);
+  if (c.budget.feasible) {
+    j["contingency_margin"] = c.round.contingency_margin;
+    j["equilibrium_margin"] = c.round.equilibrium_margin;
+  }
+  nlohmann::ordered_json binding = nlohmann::ordered_json::array();
+  nlohmann::ordered_json words = nlohmann::ordered_json::array();
+  for (planner::GaitLimit l : c.binding) {
+    binding.push_back(planner::toString(l));
+    words.push_back(planner::describe(l));
+  }
+  j["binding"] = binding;
+  j["binding_text"] = words;
+  j["nlopt_evaluations"] = c.evaluations;
+  j["nlopt_status"] = c.nlopt_status;
+  return j;
+}
+
+/// A margin with three decimals: 1.000 is a margin just kept, which "1" would hide.
+std::string margin(double m) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.3f", m);
+  return buf.data();
+}
+
+std::string pct(double fraction) { return formatNumber(100.0 * fraction, 3) + " %"; }
+
+/// "12.3 m (4.5 %) farther than" or, for a loss, "12.3 m (4.5 %) less far than".
+std::string farther(double gain, double fraction) {
+  return formatNumber(std::abs(gain), 4) + " m (" + pct(std::abs(fraction)) + ")" +
+         (gain >= 0.0 ? " farther than" : " less far than");
+}
+
+/// The optimised gait for people: one row per hop_at_once, the choice, and why.
+void printOptimum(const planner::Scenario& s, double propellant, const planner::GaitOptions& given,
+                  const planner::ClimbBudget& paper_count, const planner::GaitOptimum& opt,
+                  const planner::GaitSearchOptions& so) {
+  std::cout << "\nOptimised gait (NLopt over hop rise and throttle for each hop-at-once, each hop "
+               "at the robot's mass; every stance checked on the flat wall, "
+            << formatNumber(so.wall_spines, 4) << " spines per grip"
+            << (so.dynamic_catch ? ", with the dynamic catch" : "")
+            << (so.contingency_margin_min > 1.0
+                    ? ", contingency margin >= " + formatNumber(so.contingency_margin_min, 3)
+                    : std::string())
+            << "):\n";
+  Table t({"at once", "rise bound [m]", "limited by", "rise [m]", "throttle", "climb [m]",
+           "time [s]", "contingency margin"});
+  for (const planner::GaitChoice& c : opt.per_gait) {
+    const bool chosen =
+        opt.feasible &&
+        &c == &opt.per_gait[static_cast<std::size_t>(opt.best.gait.hop_at_once - 1)];
+    if (!c.budget.feasible) {
+      t.add({std::to_string(c.gait.hop_at_once), formatNumber(c.bound.rise_max, 5),
+             planner::toString(c.bound.limit), "-", "-", "-", "-", "-"});
+      continue;
+    }
+    t.add({std::to_string(c.gait.hop_at_once) + (chosen ? " *" : ""),
+           formatNumber(c.bound.rise_max, 5), planner::toString(c.bound.limit),
+           formatNumber(c.gait.hop_rise, 5), formatNumber(c.gait.throttle, 4),
+           formatNumber(c.budget.climb, 5), formatNumber(c.budget.time, 5),
+           margin(c.round.contingency_margin)});
+  }
+  t.print(std::cout);
+  if (opt.baseline_round.valid) {
+    std::cout << "The given gait's stances are valid (contingency margin "
+              << margin(opt.baseline_round.contingency_margin) << ").\n";
+  } else {
+    std::cout << "The given gait (hops of " << formatNumber(given.hop_rise, 4) << " m, "
+              << given.hop_at_once << " at a time) fails the stance checks ("
+              << opt.baseline_round.reason << "), so it is no candidate.\n";
+  }
+  if (!opt.feasible) {
+    std::cout << "No gait climbs: " << opt.reason << "\n";
+    return;
+  }
+  const planner::GaitChoice& b = opt.best;
+  std::cout << "Best: " << b.gait.hop_at_once << " at a time, hops of "
+            << formatNumber(b.gait.hop_rise, 4) << " m at throttle "
+            << formatNumber(b.gait.throttle, 4) << ": " << formatNumber(b.budget.climb, 5)
+            << " m in " << formatNumber(b.budget.time, 5) << " s, "
+            << (opt.baseline.feasible && opt.baseline.climb > 0.0
+                    ? farther(opt.gain, opt.gain_fraction) +
+                          " the given gait counted the same way (" +
+                          formatNumber(opt.baseline.climb, 5) + " m)"
+                    : std::string("where the given gait does not climb at all"));
+  if (paper_count.feasible && paper_count.climb > 0.0 && paper_count.climb != opt.baseline.climb) {
+    std::cout << " and "
+              << farther(b.budget.climb - paper_count.climb,
+                         b.budget.climb / paper_count.climb - 1.0)
+              << " the paper's count (" << formatNumber(paper_count.climb, 5) << " m)";
+  }
+  std::cout << ".\nBinding at the optimum:\n";
+  for (planner::GaitLimit l : b.binding) {
+    std::cout << "  - " << planner::describe(l);
+    if (l == b.bound.limit && l != planner::GaitLimit::kThrustLimit) {
+      std::cout << " (beyond " << formatNumber(b.bound.rise_max, 5) << " m: " << b.bound.reason
+                << ")";
+    }
+    std::cout << "\n";
+  }
+  if (b.bound.rise_max_at_rest > b.bound.rise_max + 1e-3) {
+    std::cout << "  At rest (nobody slipping) the stances would hold up to "
+              << formatNumber(b.bound.rise_max_at_rest, 5) << " m ("
+              << planner::toString(b.bound.limit_at_rest) << ").\n";
+  }
+  // Why: the burn-coast cost per metre and the gravity loss.
+  const double m0 = s.robot.dryMass() + propellant;
+  const double g = s.body.surface_gravity;
+  const double thrust = s.robot.thruster.thrust_max;
+  const double isp = s.robot.thruster.isp;
+  auto per_metre = [&](double rise, double throttle) {
+    const auto h = dynamics::burnCoastForRise(m0, throttle * thrust, isp, g, rise);
+    return h ? 1000.0 * h->propellant / rise : std::nan("");
+  };
+  const double n = b.gait.throttle * thrust / (m0 * g);
+  std::cout << "Why: a burn-coast hop of rise d at thrust-to-weight n burns (m/c) sqrt(2 g d) "
+               "sqrt(n/(n-1))\n  of propellant (c = Isp g0): per metre it costs less the longer "
+               "the hop (1/sqrt(d))\n  and the harder it thrusts. At "
+            << formatNumber(m0, 4)
+            << " kg and full thrust: " << formatNumber(per_metre(given.hop_rise, 1.0), 4)
+            << " g/m at " << formatNumber(given.hop_rise, 4) << " m, "
+            << formatNumber(per_metre(b.gait.hop_rise, 1.0), 4) << " g/m at "
+            << formatNumber(b.gait.hop_rise, 4) << " m.\n  So the climb grows about as sqrt(d) "
+            << "(sqrt(" << formatNumber(b.gait.hop_rise, 4) << "/"
+            << formatNumber(given.hop_rise, 4)
+            << ") = " << formatNumber(std::sqrt(b.gait.hop_rise / given.hop_rise), 4)
+            << "):\n  the longest hop the stances allow wins.\n  Full thrust (n = "
+            << formatNumber(n, 3)
+            << ") still spends sqrt(n/(n-1)) = " << formatNumber(std::sqrt(n / (n - 1.0)), 3)
+            << " times an impulsive kick:\n  a stronger engine would climb farther.\n"
+               "  The time is the propellant's, (Isp g0/g) ln(m0/m_end) per group of hoppers\n"
+               "  whatever the hop: only hopping more at once shortens it.\n";
+  if (b.round.contingency_margin < 1.1) {
+    std::cout << "Note: the chosen gait's contingency margin is only "
+              << margin(b.round.contingency_margin) << "; --contingency-margin asks for more.\n";
+  }
+}
+
 }  // namespace
 
 Runner addBudgetCommand(CLI::App& app) {
@@ -37,6 +201,8 @@ Runner addBudgetCommand(CLI::App& app) {
     std::optional<double> propellant;
     planner::GaitOptions gait;
     std::string accounting{"first-hop"};
+    bool no_optimise{false};
+    planner::GaitSearchOptions search;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -44,7 +210,10 @@ Runner addBudgetCommand(CLI::App& app) {
       "How far the formation climbs on its propellant and how long it takes, for a fixed gait: "
       "every robot in turn (or --hop-at-once at a time) hops --hop-rise straight up. Counted as "
       "the paper does (every hop costs what the first does: 4 robots, 1 kg, Mars: 254 m in "
-      "1200 s) and with each hop at the robot's actual mass.");
+      "1200 s) and with each hop at the robot's actual mass. Then the gait that climbs highest "
+      "on the same propellant (NLopt over hop rise and throttle, for every hop-at-once), every "
+      "stance valid on the paper's flat wall (tethers within their stop, anchors holding, and "
+      "holding a hopping robot that fails to grip), how much farther it climbs and what binds.");
   addCommonOptions(*sub, o->common);
   addRobotOverrides(*sub, o->robot);
   sub->add_option("--propellant-kg", o->propellant,
@@ -60,6 +229,18 @@ Runner addBudgetCommand(CLI::App& app) {
                   "headline figures: first-hop (the paper's) or mass-aware")
       ->capture_default_str()
       ->check(CLI::IsMember({"first-hop", "mass-aware"}));
+  sub->add_flag("--no-optimise", o->no_optimise, "only the given gait, no optimised one");
+  sub->add_option("--wall-spines", o->search.wall_spines,
+                  "optimiser: engaged spines per grip on the flat wall (each holding "
+                  "microspines.capacity_mean_n), as cliffhop plan")
+      ->capture_default_str();
+  sub->add_option("--contingency-margin", o->search.contingency_margin_min,
+                  "optimiser: smallest capacity/load an anchor must keep with the hopping "
+                  "robots hanging (>= 1)")
+      ->capture_default_str();
+  sub->add_flag("--dynamic-catch", o->search.dynamic_catch,
+                "optimiser: the anchors must also hold the snatch of the fall (slow: a minute "
+                "or two)");
 
   return [o]() {
     planner::Scenario s = resolveScenario(o->common);
@@ -71,15 +252,19 @@ Runner addBudgetCommand(CLI::App& app) {
     planner::GaitOptions aware = o->gait;
     aware.accounting = planner::PropellantAccounting::kMassAware;
     planner::ClimbBudget a, b;
+    planner::GaitOptimum opt;
     try {
       a = planner::fixedGaitBudget(s, propellant, paper);
       b = planner::fixedGaitBudget(s, propellant, aware);
+      if (!o->no_optimise) opt = planner::optimiseGait(s, propellant, o->gait, o->search);
     } catch (const InputError& e) {
-      const std::string key = e.key() == "hop_rise_m"    ? "--hop-rise"
-                              : e.key() == "hop_at_once" ? "--hop-at-once"
-                              : e.key() == "throttle"    ? "--throttle"
-                              : e.key() == "dwell_s"     ? "--dwell"
-                                                         : "--propellant-kg";
+      const std::string key = e.key() == "hop_rise_m"               ? "--hop-rise"
+                              : e.key() == "hop_at_once"            ? "--hop-at-once"
+                              : e.key() == "throttle"               ? "--throttle"
+                              : e.key() == "dwell_s"                ? "--dwell"
+                              : e.key() == "wall_spines"            ? "--wall-spines"
+                              : e.key() == "contingency_margin_min" ? "--contingency-margin"
+                                                                    : "--propellant-kg";
       throw InputError(e.detail(), key);
     }
     const bool mass_aware = o->accounting == "mass-aware";
@@ -95,6 +280,30 @@ Runner addBudgetCommand(CLI::App& app) {
       j["throttle"] = o->gait.throttle;
       j["first_hop"] = toJson(a);
       j["mass_aware"] = toJson(b);
+      if (!o->no_optimise) {
+        j["given_gait_valid"] = opt.baseline_round.valid;
+        if (!opt.baseline_round.valid) j["given_gait_reason"] = opt.baseline_round.reason;
+        j["wall_spines"] = o->search.wall_spines;
+        j["dynamic_catch"] = o->search.dynamic_catch;
+        j["contingency_margin_min"] = o->search.contingency_margin_min;
+        j["optimised_feasible"] = opt.feasible;
+        if (opt.feasible) {
+          j["optimised"] = toJson(opt.best);
+          // Over the given gait counted as the optimum is (mass-aware), and over the
+          // paper's count (every hop at the first hop's cost).
+          j["gain_m"] = opt.gain;
+          j["gain_pct"] = 100.0 * opt.gain_fraction;
+          j["gain_over_first_hop_count_m"] = opt.best.budget.climb - a.climb;
+          j["gain_over_first_hop_count_pct"] =
+              a.climb > 0.0 ? 100.0 * (opt.best.budget.climb / a.climb - 1.0) : 0.0;
+        } else {
+          j["optimised"] = nullptr;
+          j["optimised_reason"] = opt.reason;
+        }
+        nlohmann::ordered_json all = nlohmann::ordered_json::array();
+        for (const auto& c : opt.per_gait) all.push_back(toJson(c));
+        j["optimised_per_gait"] = all;
+      }
       printJson(j);
     } else {
       std::cout << s.formation.robots << " robots on " << s.body.name << ", "
@@ -120,6 +329,7 @@ Runner addBudgetCommand(CLI::App& app) {
                   << " % of its mass, so later hops cost less and it climbs "
                   << formatNumber(100.0 * (b.climb / a.climb - 1.0), 3) << " % farther.\n";
       }
+      if (!o->no_optimise) printOptimum(s, propellant, o->gait, a, opt, o->search);
     }
     return a.feasible ? int{kExitOk} : int{kExitInfeasible};
   };

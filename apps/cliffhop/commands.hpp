@@ -34,4 +34,8 @@ Runner addPlanCommand(CLI::App& app);
 /// `cliffhop simulate`: the whole climb of a plan in 6-DOF, with grips that fail on demand.
 Runner addSimulateCommand(CLI::App& app);
 
+/// `cliffhop tradestudy`: the formation-size trade study (eqs. 10-14, Figs. 14-15) and a
+/// measured fitness.
+Runner addTradeStudyCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

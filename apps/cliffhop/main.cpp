@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add(addPlanCommand(app));
   add(addSimulateCommand(app));
   add(addTerrainCommand(app));
+  add(addTradeStudyCommand(app));
 
   try {
     app.parse(argc, argv);

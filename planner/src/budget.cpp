@@ -57,7 +57,10 @@ ClimbBudget fixedGaitBudget(const Scenario& s, double propellant, const GaitOpti
       dt = h->flight_time;
     }
     // A hop is made only with the propellant for all of it (1e-12 kg of rounding allowed).
-    if (cost > left + 1e-12) break;
+    if (cost > left + 1e-12) {
+      b.next_hop_propellant = cost;
+      break;
+    }
     left -= cost;
     mass -= cost;
     flight += dt;

@@ -179,6 +179,56 @@ check "budget all hopping named" has "'--hop-at-once' must be in [1, 3]" "$tmp/e
 check "budget weak throttle exits 3" run 3 budget --throttle 0.5
 check "budget bad accounting exits 2" run 2 budget --accounting optimistic
 
+# cliffhop budget, optimised (planner/gait_optimizer.hpp): longer hops at full thrust climb
+# farther on the same propellant, up to the longest hop whose stances hold; what binds.
+check "budget optimised json" run 0 budget --json
+cp "$tmp/out" "$tmp/budget.json"
+check "budget optimised beats the paper's gait" python3 - "$tmp/out" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+assert d["climb_m"] == 254.0 and abs(d["time_s"] - 1200) < 1, d["climb_m"]  # the paper's, unchanged
+o, aware = d["optimised"], d["mass_aware"]["climb_m"]
+assert d["given_gait_valid"] and o["feasible"] and o["throttle"] == 1.0, o
+assert 1.27 < o["hop_rise_m"] <= o["rise_bound_m"] + 1e-12, o
+assert o["climb_m"] > 1.2 * aware and o["contingency_margin"] >= 1.0, o
+assert abs(d["gain_m"] - (o["climb_m"] - aware)) < 1e-9 and abs(d["gain_pct"] - 100 * d["gain_m"] / aware) < 1e-9
+assert abs(d["gain_over_first_hop_count_m"] - (o["climb_m"] - 254.0)) < 1e-9
+assert "thrust_limit" in o["binding"] and o["rise_bound_limit"] in o["binding"], o["binding"]
+assert len(o["binding_text"]) == len(o["binding"])
+# Every hop-at-once tried; the chosen one climbs highest.
+per = d["optimised_per_gait"]
+assert [g["hop_at_once"] for g in per] == [1, 2, 3]
+assert all(g["climb_m"] <= o["climb_m"] + 1e-9 for g in per if g["feasible"])
+# The climb lasts as long as the propellant, whatever the hop: (Isp g0 / g) ln(m0 / m_end) a group.
+groups = math.ceil(4 / o["hop_at_once"])
+assert abs(o["time_s"] - groups * 340.2 * 9.80665 / 3.71 * math.log(3.0 / o["final_mass_kg"])) < 1e-6 * o["time_s"]
+PY
+check "budget optimised text" run 0 budget
+check "budget text shows the paper's gait first" has "first hop (paper)  254" "$tmp/out"
+check "budget text shows the optimum" has "farther than the given gait counted the same way" "$tmp/out"
+check "budget text names what binds" has "thrust limit: full thrust" "$tmp/out"
+check "budget no-optimise" run 0 budget --no-optimise --json
+check "budget no-optimise has only the paper's gait" python3 -c "import json; d=json.load(open('$tmp/out')); assert 'optimised' not in d and 'gain_m' not in d and d['climb_m']==254.0"
+check "budget bad wall spines exits 2" run 2 budget --wall-spines 0
+check "budget bad wall spines named" has "--wall-spines" "$tmp/err"
+check "budget bad contingency margin exits 2" run 2 budget --contingency-margin 0.5
+check "budget bad contingency margin named" has "--contingency-margin" "$tmp/err"
+check "budget careful" run 0 budget --contingency-margin 1.5 --json
+check "budget careful keeps the margin and climbs no higher" python3 - "$tmp/out" "$tmp/budget.json" <<'PY'
+import json, sys
+d, free = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+o = d["optimised"]
+assert o["contingency_margin"] >= 1.5 and o["climb_m"] <= free["optimised"]["climb_m"], o
+assert all(g["contingency_margin"] >= 1.5 for g in d["optimised_per_gait"] if g["feasible"])
+PY
+check "budget weak grips" run 0 budget --wall-spines 20 --json
+check "budget weak grips: the contingency binds" python3 -c "import json; d=json.load(open('$tmp/out')); o=d['optimised']; assert o['rise_bound_limit']=='contingency' and 'contingency' in o['binding'] and o['hop_at_once']==1, o"
+# The fixed-gait planner (its own stances on a 1 cm grid, every hop by Ipopt) agrees with the
+# bound: a centimetre inside it climbs, a centimetre beyond it is stuck (exit 3).
+read -r rise_in rise_out k_best < <(python3 -c "import json, math; o=json.load(open('$tmp/budget.json'))['optimised']; b=o['rise_bound_m']; print(math.floor(b*100)/100 - 0.01, math.ceil(b*100)/100 + 0.01, o['hop_at_once'])")
+check "plan inside the optimised bound climbs" run 0 plan --hop-rise "$rise_in" --hop-at-once "$k_best" --goal-height 5
+check "plan beyond the optimised bound is stuck" run 3 plan --hop-rise "$rise_out" --hop-at-once "$k_best" --goal-height 5
+
 # cliffhop montecarlo --model tethered|dynamic: per-anchor loads from the tether statics and
 # the dynamic catch, with the cascade; on the stiff pretensioned X of the example.
 taut="$src/examples/mars-4-taut-x.yaml"
@@ -399,6 +449,80 @@ PY
 check "simulate html of a plan whose terrain is gone exits 2" run 2 simulate "$tmp/lost-terrain-plan.json" --html "$tmp/lost.html"
 check "simulate html terrain message" has "'terrain' names the terrain 'gone.bt', which --html needs" "$tmp/err"
 check "simulate html terrain wrote nothing" test ! -e "$tmp/lost.html"
+
+# cliffhop tradestudy: the formation-size trade study (eqs. 10-14, Figs. 14-15), its open
+# choices, and the measured fitness.
+check "help lists tradestudy" run 0 --help
+check "help names tradestudy" has "tradestudy" "$tmp/out"
+check "tradestudy help" run 0 tradestudy --help
+check "tradestudy help explains normalisation" has "--normalisation NAME" "$tmp/out"
+check "tradestudy help gives units and ranges" has "--instrument-range-m NUMBER r of eq. 13" "$tmp/out"
+check "tradestudy help gives the overlap models" has "ladder (N + floor(N/2) - 2" "$tmp/out"
+check "tradestudy formula json" run 0 tradestudy --no-measured --json --threads 1
+check "tradestudy gives the paper's 4 and 6 with its defaults" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+f = {s["hop_at_once"]: s for s in d["formula"]}
+assert f[1]["best_robots"] == 4 and f[2]["best_robots"] == 6, (f[1]["best_robots"], f[2]["best_robots"])
+rows = {r["robots"]: r for r in f[1]["rows"]}
+assert rows[4]["raw"]["distance_m"] == 254.0 and abs(rows[4]["raw"]["time_s"] - 1200) < 1
+assert [rows[n]["raw"]["spines"] for n in range(2, 9)] == [15, 12, 10, 10, 9, 9, 9]
+for s in d["formula"]:
+    for r in s["rows"]:
+        assert all(0 <= v <= 1 for v in r["normalised"].values()), r
+two = {r["robots"]: r for r in f[2]["rows"]}
+assert not two[2]["feasible"] and two[2]["raw"]["spines"] is None and two[2]["fitness"] == 0
+assert d["paper_check"]["reproduces_paper"] and d["paper_check"]["combinations"] == 90
+assert "min-max, whole, feasible, ladder" in d["paper_check"]["matching"]
+sens = {(r["choice"], r["value"]): r["best"] for r in d["formula_sensitivity"]}
+assert sens[("spines", "formula")]["1"] == 5 and sens[("range_over", "all")]["2"] == 4, sens
+assert d["options"]["normalisation"] == "min-max" and d["options"]["instrument_range_m"] == 1
+assert "measured" not in d
+PY
+check "tradestudy the notes' choices" run 0 tradestudy --no-measured --no-sensitivity --json --spines formula --overlaps none --range-over all
+check "tradestudy the notes' 5 and 4" python3 -c "import json; d=json.load(open('$tmp/out')); assert [s['best_robots'] for s in d['formula']]==[5,4], d['formula']"
+check "tradestudy table" run 0 tradestudy --no-measured --robots 2-6 --hop-at-once 1
+check "tradestudy table has the equations' columns" has "area [m^2]" "$tmp/out"
+check "tradestudy table shows where the optimum moves" has "How the formula optimum moves" "$tmp/out"
+check "tradestudy table has the paper check" has "The paper's optima" "$tmp/out"
+check "tradestudy measured on the budget" run 0 tradestudy --climb budget --engaged-spines 12 --robots 2-8 --json --no-sensitivity --seed 3 --threads 1
+cp "$tmp/out" "$tmp/ts1.json"
+check "tradestudy measured answer" python3 - "$tmp/ts1.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+m = {s["hop_at_once"]: s for s in d["measured"]}
+one = {r["robots"]: r for r in m[1]["rows"]}
+assert one[2]["p_loss"] > 0.99 and one[8]["p_loss"] < 0.01, (one[2]["p_loss"], one[8]["p_loss"])
+assert m[1]["best_robots"] > 2 and m[2]["best_robots"] > 3, (m[1]["best_robots"], m[2]["best_robots"])
+assert abs(one[4]["time_s"] - 1200) < 1 and abs(one[4]["propellant_kg"] - 4 * 1.0) < 0.01, one[4]
+assert m[1]["why"] and d["seed"] == 3
+PY
+check "tradestudy same seed same answer" run 0 tradestudy --climb budget --engaged-spines 12 --robots 2-8 --json --no-sensitivity --seed 3 --threads 2
+check "tradestudy thread count does not change the answer" cmp -s "$tmp/ts1.json" "$tmp/out"
+check "tradestudy planned" run 0 tradestudy --robots 2-3 --hop-at-once 1 --plan-rounds 1 --no-sensitivity --json --threads 1
+check "tradestudy planned answer" python3 -c "import json; d=json.load(open('$tmp/out')); r=d['measured'][0]['rows']; assert all(x['feasible'] and x['worst_contingency_margin']>=1 for x in r), r; assert d['measured'][0]['best_robots']==2"
+printf 'overlaps: fixed\noverlap_count: 3\nseparation_m: 1\n' >"$tmp/study.yaml"
+check "tradestudy study file" run 0 tradestudy --study "$tmp/study.yaml" --separation-m 2 --no-measured --no-sensitivity --json
+check "tradestudy study file read, command line wins" python3 -c "import json; d=json.load(open('$tmp/out')); o=d['options']; assert o['overlaps']=='fixed' and o['overlap_count']==3 and o['separation_m']==2, o"
+printf 'overlaps: fixed\ninstrument_range_mm: 2\n' >"$tmp/study-typo.yaml"
+check "tradestudy study typo exits 2" run 2 tradestudy --study "$tmp/study-typo.yaml"
+check "tradestudy study typo names file:line and key" has "study-typo.yaml:2: 'instrument_range_mm' is not a known key (did you mean 'instrument_range_m'?)" "$tmp/err"
+check "tradestudy robots out of range" run 2 tradestudy --robots 2-9
+check "tradestudy robots message" has "'--robots' must be in 2-8, got 9" "$tmp/err"
+check "tradestudy robots backwards" run 2 tradestudy --robots 8-2
+check "tradestudy robots backwards message" has "'--robots' range '8-2' runs backwards" "$tmp/err"
+check "tradestudy robots not a number" run 2 tradestudy --robots 2,x
+check "tradestudy robots not a number message" has "'--robots' must be a range a-b or a list a,b,c of whole numbers, got '2,x'" "$tmp/err"
+check "tradestudy one size" run 2 tradestudy --robots 4
+check "tradestudy one size message" has "'--robots' must name at least two formation sizes" "$tmp/err"
+check "tradestudy hop at once" run 2 tradestudy --hop-at-once 0
+check "tradestudy hop at once message" has "'--hop-at-once' must be in 1-7" "$tmp/err"
+check "tradestudy bad normalisation" run 2 tradestudy --normalisation minmax
+check "tradestudy bad normalisation message" has "'--normalisation' must be one of min-max, divide-by-max, ratio-to-best, got 'minmax'" "$tmp/err"
+check "tradestudy negative range" run 2 tradestudy --instrument-range-m -1
+check "tradestudy negative range message" has "'--instrument-range-m' must be > 0 m, got -1" "$tmp/err"
+check "tradestudy overlap count without fixed" run 2 tradestudy --overlap-count 3
+check "tradestudy overlap count message" has "'--overlap-count' is only read with overlaps: fixed" "$tmp/err"
 
 # The planners on OMPL: our stance search, OMPL's control planners, the objectives.
 check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json

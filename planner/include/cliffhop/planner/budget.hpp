@@ -41,8 +41,19 @@ struct ClimbBudget {
   double hop_time{0.0};   ///< duration of the first hop [s]
   double first_hop_propellant{0.0};  ///< propellant of the first hop [kg]
   double last_hop_propellant{0.0};   ///< propellant of the last hop [kg]
-  double propellant_left{0.0};       ///< propellant each robot has left [kg]
-  double final_mass{0.0};            ///< mass of each robot at the end [kg]
+  /// Propellant the next hop would need, the one there is too little left for [kg]: with
+  /// propellant_left it gives the climb's continuous relaxation (fractionalHops).
+  double next_hop_propellant{0.0};
+  double propellant_left{0.0};  ///< propellant each robot has left [kg]
+  double final_mass{0.0};       ///< mass of each robot at the end [kg]
+
+  /// Hops per robot counting the last, partial one: hops_per_robot + propellant_left /
+  /// next_hop_propellant. Continuous in the rise and the throttle where hops_per_robot jumps,
+  /// so an optimiser can climb it (gait_optimizer.hpp) [-].
+  [[nodiscard]] double fractionalHops() const noexcept {
+    return next_hop_propellant > 0.0 ? hops_per_robot + propellant_left / next_hop_propellant
+                                     : hops_per_robot;
+  }
 };
 
 /// The budget of \p gait for \p scenario's formation, body and robot, with \p propellant [kg]
