@@ -183,11 +183,11 @@ nlohmann::ordered_json characteristicsJson(const planner::Characteristics& c, bo
     if (std::isfinite(x)) return x;
     return nullptr;
   };
-  j[raw ? "spines" : "spines"] = num(c.spines);
+  j["spines"] = num(c.spines);
   j[raw ? "distance_m" : "distance"] = num(c.distance);
   j[raw ? "time_s" : "time"] = num(c.time);
   j[raw ? "area_m2" : "area"] = num(c.area);
-  j[raw ? "links" : "links"] = num(c.links);
+  j["links"] = num(c.links);
   return j;
 }
 

@@ -940,6 +940,7 @@ std::vector<SensitivityRow> measuredSensitivity(
   std::vector<double> spine_values =
       withOwn({8, 10, 12, 15, 20, 30, 50}, static_cast<double>(options.engaged_spines));
   std::vector<int> spines;
+  spines.reserve(spine_values.size());
   for (double v : spine_values) spines.push_back(static_cast<int>(v));
   const int max_failing = *std::max_element(hop_at_once.begin(), hop_at_once.end());
   std::vector<TradeLoadModel> models = {TradeLoadModel::kShared, TradeLoadModel::kTethered};

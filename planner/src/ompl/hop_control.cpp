@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <ostream>
 
 #include <ompl/control/SpaceInformation.h>
@@ -24,7 +25,10 @@ HopControlSpace::HopControlSpace(const std::shared_ptr<StanceStateSpace>& space)
 
 oc::Control* HopControlSpace::allocControl() const { return new Hop(); }
 
-void HopControlSpace::freeControl(oc::Control* control) const { delete hopOf(control); }
+void HopControlSpace::freeControl(oc::Control* control) const {
+  // OMPL's allocControl/freeControl contract hands us back the raw pointer allocControl made.
+  const std::unique_ptr<Hop> owned(hopOf(control));
+}
 
 void HopControlSpace::copyControl(oc::Control* destination, const oc::Control* source) const {
   hopOf(destination)->count = hopOf(source)->count;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <ostream>
 
 #include <ompl/util/RandomNumbers.h>
@@ -111,7 +112,10 @@ ob::StateSamplerPtr StanceStateSpace::allocDefaultStateSampler() const {
 
 ob::State* StanceStateSpace::allocState() const { return new StateType(); }
 
-void StanceStateSpace::freeState(ob::State* state) const { delete st(state); }
+void StanceStateSpace::freeState(ob::State* state) const {
+  // OMPL's allocState/freeState contract hands us back the raw pointer allocState made.
+  const std::unique_ptr<StateType> owned(st(state));
+}
 
 void StanceStateSpace::printState(const ob::State* state, std::ostream& out) const {
   out << "stance [";
