@@ -88,9 +88,10 @@ int main(int argc, char** argv) {
     cp.height = 30.0;
     std::cerr << "bench_planners: generating a 20 m x 30 m cliff ...\n";
     auto t = std::make_shared<const terrain::Terrain>(terrain::generateCliff(cp, s.microspines));
-    climbs.push_back(
-        {"cliff 3 m",
-         std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.body.surface_gravity), 3.0});
+    climbs.push_back({"cliff 3 m",
+                      std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.robot.radius(),
+                                                              s.body.surface_gravity),
+                      3.0});
   }
 
   std::printf("%-16s %-14s %7s %10s %6s %9s\n", "climb", "planner", "solved", "time [s]", "hops",

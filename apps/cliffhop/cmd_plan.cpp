@@ -123,7 +123,8 @@ Runner addPlanCommand(CLI::App& app) {
     } else {
       auto t = std::make_shared<const terrain::Terrain>(
           terrain::Terrain::load(o->terrain, s.microspines));
-      sites = std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.body.surface_gravity);
+      sites = std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.robot.radius(),
+                                                      s.body.surface_gravity);
     }
 
     const bool tty = isatty(STDERR_FILENO) != 0;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli.hpp"
 #include "cliffhop/core/atomic_file.hpp"
@@ -13,6 +14,7 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/plan.hpp"
+#include "cliffhop/planner/terrain_sites.hpp"
 #include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
 #include "replay.hpp"
@@ -99,10 +101,15 @@ Runner addSimulateCommand(CLI::App& app) {
     }
     planner::validateFailGrips(plan, so.fail_grips, "--fail-grip");
     if (!o->csv.empty()) checkWritable("--csv", o->csv);
-    std::unique_ptr<terrain::Terrain> cliff;
-    if (!o->html.empty()) {
-      checkWritable("--html", o->html);
-      cliff = planTerrain(plan, o->plan_file);
+    if (!o->html.empty()) checkWritable("--html", o->html);
+    // A plan made on a terrain: its anchors hold what their sites hold (and the replay draws
+    // the cliff).
+    const std::shared_ptr<const terrain::Terrain> cliff = planTerrain(plan, o->plan_file);
+    std::optional<planner::TerrainSites> sites;
+    if (cliff) {
+      sites.emplace(cliff, plan.scenario.robot.mass, plan.scenario.robot.radius(),
+                    plan.scenario.body.surface_gravity);
+      so.sites = &*sites;
     }
 
     const bool tty = isatty(STDERR_FILENO) != 0;

@@ -15,7 +15,11 @@
 namespace cliffhop::dynamics {
 namespace {
 
-constexpr int kUnknowns = 6;  // tb, tc (scaled by tau), alpha0, alpha1, beta0, beta1
+// tb, tc (scaled by tau), alpha0, alpha1, beta0, beta1; with a braking burn also its
+// duration tk (scaled by tau) and its constant direction alphak, betak.
+constexpr int kCoastOnly = 6;
+constexpr int kWithBrake = 9;
+constexpr int kUnknowns = kWithBrake;  // storage
 constexpr double kAngleMax = 0.5 * kPi;
 constexpr double kOutMax = 1.2;
 
@@ -40,8 +44,12 @@ class Shooting {
     V_ = L_ / tau_;
     mdot_ = req.robot.thruster.thrust_max / (req.robot.thruster.isp * kStandardGravity);
     tb_max_ = (req.takeoffMass() - req.robot.dryMass()) / mdot_;
-    n_ineq_ = 2 + 4 + opt.clearance_samples;
+    const bool brake = opt.brake == Brake::kAlways;
+    n_ = brake ? kWithBrake : kCoastOnly;
+    n_ineq_ = 2 + 4 + (brake ? 5 : 0) + opt.clearance_samples;
   }
+
+  int numUnknowns() const { return n_; }
 
   int numInequality() const { return n_ineq_; }
   double timeScale() const { return tau_; }
@@ -103,6 +111,7 @@ class Shooting {
     }
     const Point burnout = s;
     emit(s, false);
+    const double tk = n_ == kWithBrake ? z[6] * tau_ : 0.0;
     for (int k = 0; k < opt_.coast_steps; ++k) {
       if (req_.gravity.isUniform()) {
         // Exact in uniform gravity.
@@ -116,6 +125,46 @@ class Shooting {
       }
       emit(s, false);
     }
+    if (n_ == kWithBrake) {
+      // The braking burn: full thrust in one direction, the last tk of the flight.
+      const Eigen::Vector3d brake = T * direction(z[7], z[8]);
+      auto deriv_k = [&](const Point& x) {
+        D d;
+        d.dp = x.v;
+        d.dv = req_.gravity.acceleration(x.p) + brake / x.m;
+        d.dm = -mdot_;
+        return d;
+      };
+      auto add = [](const Point& a, const D& d, double k) {
+        Point r = a;
+        r.p += k * d.dp;
+        r.v += k * d.dv;
+        r.m += k * d.dm;
+        r.t += k;
+        return r;
+      };
+      const double h = tk / opt_.burn_steps;
+      if (out) {  // a step in thrust: the same instant twice
+        Point r = s;
+        r.thrust = brake;
+        out->push_back(r);
+      }
+      for (int k = 0; k < opt_.burn_steps; ++k) {
+        const D k1 = deriv_k(s);
+        const D k2 = deriv_k(add(s, k1, 0.5 * h));
+        const D k3 = deriv_k(add(s, k2, 0.5 * h));
+        const D k4 = deriv_k(add(s, k3, h));
+        s.p += h / 6.0 * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
+        s.v += h / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+        s.m += h / 6.0 * (k1.dm + 2.0 * k2.dm + 2.0 * k3.dm + k4.dm);
+        s.t += h;
+        if (out) {
+          Point r = s;
+          r.thrust = brake;
+          out->push_back(r);
+        }
+      }
+    }
     return s;
   }
 
@@ -123,7 +172,7 @@ class Shooting {
   void values(const double* z, double& f, double* eq, double* ineq) const {
     std::vector<Point> pts;
     const Point end = simulate(z, &pts);
-    f = z[0];
+    f = z[0] + (n_ == kWithBrake ? z[6] : 0.0);  // burning time: propellant at full thrust
     const Eigen::Vector3d e = (end.p - req_.target_W) / L_;
     for (int i = 0; i < 3; ++i) eq[i] = e(i);
     const Eigen::Vector3d v = end.v / V_;
@@ -135,6 +184,15 @@ class Shooting {
     for (int i : {2, 4}) {
       ineq[k++] = (z[i + 1] - z[i]) - rate * z[0];
       ineq[k++] = (z[i] - z[i + 1]) - rate * z[0];
+    }
+    if (n_ == kWithBrake) {
+      // The wheels turn the thruster from the burn's last direction to the brake's in the coast.
+      for (int i : {0, 1}) {
+        const double turn = z[7 + i] - z[3 + 2 * i];
+        ineq[k++] = turn - rate * z[1];
+        ineq[k++] = -turn - rate * z[1];
+      }
+      ineq[k++] = z[0] + z[6] - tb_max_ / tau_;  // the propellant aboard
     }
     // Clearance at evenly spread interior points of the arc, tapered margin as in collocation.
     const int n = static_cast<int>(pts.size());
@@ -150,18 +208,19 @@ class Shooting {
 
   // Values and central-difference Jacobians at z, cached for the last z asked.
   void evaluate(const double* z) {
-    if (have_ && std::equal(z, z + kUnknowns, z_.begin())) return;
-    std::copy(z, z + kUnknowns, z_.begin());
+    if (have_ && std::equal(z, z + n_, z_.begin())) return;
+    std::copy(z, z + n_, z_.begin());
     eq_.resize(3);
     ineq_.resize(static_cast<std::size_t>(n_ineq_));
     values(z, f_, eq_.data(), ineq_.data());
-    jeq_.assign(3 * kUnknowns, 0.0);
-    jineq_.assign(static_cast<std::size_t>(n_ineq_) * kUnknowns, 0.0);
+    const auto n = static_cast<std::size_t>(n_);
+    jeq_.assign(3 * n, 0.0);
+    jineq_.assign(static_cast<std::size_t>(n_ineq_) * n, 0.0);
     std::vector<double> ep(3), em(3), ip(ineq_.size()), im(ineq_.size());
-    for (int j = 0; j < kUnknowns; ++j) {
+    for (int j = 0; j < n_; ++j) {
       std::array<double, kUnknowns> zp{}, zm{};
-      std::copy(z, z + kUnknowns, zp.begin());
-      std::copy(z, z + kUnknowns, zm.begin());
+      std::copy(z, z + n_, zp.begin());
+      std::copy(z, z + n_, zm.begin());
       const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
       zp[static_cast<std::size_t>(j)] += h;
       zm[static_cast<std::size_t>(j)] -= h;
@@ -169,9 +228,9 @@ class Shooting {
       values(zp.data(), fp, ep.data(), ip.data());
       values(zm.data(), fm, em.data(), im.data());
       for (int i = 0; i < 3; ++i)
-        jeq_[static_cast<std::size_t>(i * kUnknowns + j)] = (ep[i] - em[i]) / (2 * h);
+        jeq_[static_cast<std::size_t>(i * n_ + j)] = (ep[i] - em[i]) / (2 * h);
       for (std::size_t i = 0; i < ip.size(); ++i) {
-        jineq_[i * kUnknowns + static_cast<std::size_t>(j)] = (ip[i] - im[i]) / (2 * h);
+        jineq_[i * n + static_cast<std::size_t>(j)] = (ip[i] - im[i]) / (2 * h);
       }
     }
     have_ = true;
@@ -185,19 +244,21 @@ class Shooting {
   const HopRequest& req_;
   ShootingOptions opt_;
   double g_{1}, L_{1}, tau_{1}, V_{1}, mdot_{1}, tb_max_{0};
+  int n_{kCoastOnly};
   int n_ineq_{0};
   bool have_{false};
   std::array<double, kUnknowns> z_{};
 };
 
-double objectiveFn(unsigned, const double* z, double* grad, void* data) {
+double objectiveFn(unsigned n, const double* z, double* grad, void* data) {
   auto* s = static_cast<Shooting*>(data);
   ++s->evaluations_;
   if (grad) {
-    std::fill(grad, grad + kUnknowns, 0.0);
+    std::fill(grad, grad + n, 0.0);
     grad[0] = 1.0;
+    if (n == kWithBrake) grad[6] = 1.0;
   }
-  return z[0];
+  return z[0] + (n == kWithBrake ? z[6] : 0.0);
 }
 
 void equalityFn(unsigned m, double* result, unsigned, const double* z, double* grad, void* data) {
@@ -216,7 +277,11 @@ void inequalityFn(unsigned m, double* result, unsigned, const double* z, double*
 
 }  // namespace
 
-HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions& options) {
+namespace {
+
+// One SLSQP run; a braking burn's first guess is brake_scale times the one below.
+HopSolution shootOnce(const HopRequest& request, const ShootingOptions& options,
+                      double brake_scale) {
   HopSolution sol = precheckHop(request, "nlopt-slsqp");
   if (!sol.reason.empty()) return sol;
   Shooting shooting(request, options);
@@ -233,18 +298,39 @@ HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions
   }
   const double a0 = std::atan2(d0.x(), d0.z()), b0 = std::asin(std::clamp(d0.y(), -1.0, 1.0));
   const double tau = shooting.timeScale();
+  const int n = shooting.numUnknowns();
   std::array<double, kUnknowns> z{
       guess.burn_time / tau, (guess.flight_time - guess.burn_time) / tau, a0, a0, b0, b0};
-  const std::array<double, kUnknowns> lo{0.0, 0.0, -kAngleMax, -kAngleMax, -kOutMax, -kOutMax};
-  const std::array<double, kUnknowns> hi{shooting.burnTimeMax() / tau,
-                                         request.limits.flight_time_max / tau,
-                                         kAngleMax,
-                                         kAngleMax,
-                                         kOutMax,
-                                         kOutMax};
-  for (std::size_t i = 0; i < kUnknowns; ++i) z[i] = std::clamp(z[i], lo[i], hi[i]);
+  std::array<double, kUnknowns> lo{0.0, 0.0, -kAngleMax, -kAngleMax, -kOutMax, -kOutMax};
+  std::array<double, kUnknowns> hi{shooting.burnTimeMax() / tau,
+                                   request.limits.flight_time_max / tau,
+                                   kAngleMax,
+                                   kAngleMax,
+                                   kOutMax,
+                                   kOutMax};
+  if (n == kWithBrake) {
+    // The brake starts against the coast-only guess's arrival velocity, long enough to take
+    // off what exceeds half the touchdown limit.
+    const Point end = shooting.simulate(z.data(), nullptr);
+    const Eigen::Vector3d against =
+        end.v.norm() > 1e-9 ? Eigen::Vector3d(-end.v.normalized()) : Eigen::Vector3d::UnitZ();
+    const double accel = request.robot.thruster.thrust_max / request.takeoffMass();
+    const double excess = std::max(end.v.norm() - 0.5 * request.limits.touchdown_speed_max, 0.0);
+    z[6] = brake_scale * std::max(excess / accel, 0.02 * tau) / tau;
+    z[7] = std::atan2(against.x(), against.z());
+    z[8] = std::asin(std::clamp(against.y(), -1.0, 1.0));
+    lo[6] = 0.0;
+    hi[6] = shooting.burnTimeMax() / tau;
+    lo[7] = -kAngleMax;
+    hi[7] = kAngleMax;
+    lo[8] = -kOutMax;
+    hi[8] = kOutMax;
+  }
+  for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+    z[i] = std::clamp(z[i], lo[i], hi[i]);
+  }
 
-  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kUnknowns);
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, objectiveFn, &shooting);
@@ -274,7 +360,7 @@ HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions
   for (double c : shooting.ineq_) violation = std::max(violation, c);
   for (const Point& p : pts) sol.nodes.push_back({p.t, p.p, p.v, p.m, p.thrust});
   sol.burn_time = z[0] * tau;
-  sol.flight_time = (z[0] + z[1]) * tau;
+  sol.flight_time = (z[0] + z[1] + (n == kWithBrake ? z[6] : 0.0)) * tau;
   sol.propellant = request.takeoffMass() - end.m;
   sol.touchdown_speed = end.v.norm();
   if (rc < 0 && rc != NLOPT_ROUNDOFF_LIMITED) {
@@ -287,6 +373,44 @@ HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions
     sol.status = HopStatus::kOptimal;
   }
   return sol;
+}
+
+}  // namespace
+
+HopSolution optimizeHopShooting(const HopRequest& request, const ShootingOptions& options) {
+  if (options.brake == Brake::kNever) return shootOnce(request, options, 1.0);
+  if (options.brake == Brake::kWhenNeeded) {
+    ShootingOptions o = options;
+    o.brake = Brake::kNever;
+    HopSolution coast = shootOnce(request, o, 1.0);
+    if (coast.status == HopStatus::kOptimal || coast.status == HopStatus::kEscape ||
+        coast.nodes.empty()) {
+      return coast;  // done, or refused before any solve (no brake will help)
+    }
+    o.brake = Brake::kAlways;
+    HopSolution braked = optimizeHopShooting(request, o);
+    if (braked.status != HopStatus::kOptimal) return coast;
+    braked.solve_time_s += coast.solve_time_s;
+    braked.iterations += coast.iterations;
+    return braked;
+  }
+  // SLSQP from one guess of the brake finds a local answer or none: start again from a longer
+  // and a shorter brake until one holds.
+  HopSolution best;
+  double seconds = 0.0;
+  int evaluations = 0;
+  for (double scale : {1.0, 3.0, 0.3, 8.0}) {
+    HopSolution s = shootOnce(request, options, scale);
+    seconds += s.solve_time_s;
+    evaluations += s.iterations;
+    const bool first = scale == 1.0;
+    const bool stop = s.status == HopStatus::kOptimal || s.status == HopStatus::kEscape;
+    if (first || stop) best = std::move(s);
+    if (stop) break;
+  }
+  best.solve_time_s = seconds;
+  best.iterations = evaluations;
+  return best;
 }
 
 }  // namespace cliffhop::dynamics

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <queue>
 
@@ -178,7 +179,7 @@ double ClimbProblem::heightClimbed(std::span<const std::uint32_t> stance) const 
   return z - z0_;
 }
 
-std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance) const {
+std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance, bool every) const {
   std::vector<int> order;
   for (int r = 0; r < static_cast<int>(stance.size()); ++r) {
     if (toGo(stance[static_cast<std::size_t>(r)]) > 0.0) order.push_back(r);
@@ -186,7 +187,7 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance) con
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return toGo(stance[static_cast<std::size_t>(a)]) > toGo(stance[static_cast<std::size_t>(b)]);
   });
-  if (order.size() > static_cast<std::size_t>(std::max(rules_.lowest_robots, 1))) {
+  if (!every && order.size() > static_cast<std::size_t>(std::max(rules_.lowest_robots, 1))) {
     order.resize(static_cast<std::size_t>(std::max(rules_.lowest_robots, 1)));
   }
   return order;
@@ -195,11 +196,15 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance) con
 bool ClimbProblem::arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   if (!clearance_) return true;  // the flat wall: the hop optimiser keeps off it
   const double need = scenario_.robot.radius() - rules_.arc_allowance;
-  const int samples = std::max(3, static_cast<int>(std::ceil((b - a).norm() / 0.1)));
+  const Eigen::Vector3d d = b - a;
+  const int samples = std::max(3, static_cast<int>(std::ceil(d.norm() / 0.1)));
   for (int j = 1; j < samples; ++j) {
     const double s = static_cast<double>(j) / samples;
     if (s < 0.15 || s > 0.85) continue;  // the ends touch the wall
-    if (clearance_->distance(a + s * (b - a), nullptr) < need) return false;
+    // The chord between the centres: a screen, not the flight. (The coast's own shape, a
+    // throw topping out at the target, refuses most hops up this relief that the exact hop
+    // then makes by shaping its burn; the exact hop's clearance constraints decide.)
+    if (clearance_->distance(a + s * d, nullptr) < need) return false;
   }
   return true;
 }
@@ -239,13 +244,13 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
   std::vector<HopCandidate>& all = out.best;
   for (std::uint32_t t : near) {
     const PlannerSite& site = sites_.site(t);
-    if (!site.usable) {
-      ++unusable;
-      continue;
-    }
     const double gain = toGo(from) - toGo(t);
     if (gain < std::min(rules_.min_rise, toGo(from))) {  // near the goal, reaching it will do
       ++backwards;
+      continue;
+    }
+    if (!site.usable) {
+      ++unusable;
       continue;
     }
     const Eigen::Vector3d d = site.position - p_from;
@@ -273,12 +278,13 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
   all.resize(kept);
   all.shrink_to_fit();
   if (all.empty()) {
-    const std::size_t worst = std::max({unusable, backwards, uncosted, blocked});
-    out.none = worst == 0           ? "no grip site within reach"
-               : worst == blocked   ? "every hop's arc within reach hits the terrain"
-               : worst == backwards ? "no usable site within reach makes progress"
-               : worst == uncosted  ? "no hop of the cost table reaches the sites"
-                                    : "the sites within reach do not hold (unusable)";
+    // Name what stopped the sites ahead (those that would make progress), the commonest first.
+    const std::size_t worst = std::max({unusable, uncosted, blocked});
+    out.none = near.empty()        ? "no grip site within reach"
+               : worst == 0        ? "no site within reach makes progress"
+               : worst == blocked  ? "every hop's arc within reach hits the terrain"
+               : worst == uncosted ? "no hop of the cost table reaches the sites ahead"
+                                   : "the sites ahead within reach do not hold (unusable)";
   }
   return out;
 }
@@ -292,36 +298,55 @@ void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
   }
   const auto rs = static_cast<std::size_t>(robot);
   const std::uint32_t from = stance[rs];
-  auto it = from_cache_.find(from);
   const auto want = static_cast<std::size_t>(std::max(rules_.candidates_per_robot, 1));
-  if (it == from_cache_.end()) {
-    it = from_cache_.emplace(from, rankFrom(from, progress_weight, 4 * want)).first;
-  }
-  if (it->second.best.empty()) {
-    reject(it->second.none);
+  // References into an unordered_map survive its rehashing (iterators do not).
+  auto ranked = [&](std::uint32_t site) -> FromSite& {
+    auto it = from_cache_.find(site);
+    if (it == from_cache_.end()) {
+      it = from_cache_.emplace(site, rankFrom(site, progress_weight, 4 * want)).first;
+    }
+    return it->second;
+  };
+  FromSite& here = ranked(from);
+  if (here.best.empty()) {
+    reject(here.none);
     return;
   }
   const double r = scenario_.robot.radius();
-  auto pick = [&](const FromSite& ranked) {
+  std::size_t dead_ends = 0;
+  auto pick = [&]() {
     out.clear();
-    for (const HopCandidate& c : ranked.best) {
+    dead_ends = 0;
+    // Copy: looking ahead may rank (and re-rank) other sites, never this one's list in place.
+    const std::vector<HopCandidate> best = here.best;
+    for (const HopCandidate& c : best) {
       const Eigen::Vector3d centre = sites_.robotCentre(c.site, r);
       bool overlaps = false;
       for (std::size_t q = 0; q < stance.size() && !overlaps; ++q) {
         overlaps = q != rs &&
                    (sites_.robotCentre(stance[q], r) - centre).norm() < scenario_.robot.diameter;
       }
-      if (!overlaps) out.push_back(c);
+      if (overlaps) continue;
+      // One hop of look-ahead: a site from which this robot could never hop on is a trap
+      // that only backtracking over whole segments would get it out of.
+      if (rules_.look_ahead && toGo(c.site) > 0.0 && ranked(c.site).best.empty()) {
+        ++dead_ends;
+        continue;
+      }
+      out.push_back(c);
       if (out.size() == want) break;
     }
   };
-  pick(it->second);
-  if (out.size() < want && it->second.truncated) {
-    // The other robots took too many of the best: rank every site from here, once.
-    it->second = rankFrom(from, progress_weight, std::numeric_limits<std::size_t>::max());
-    pick(it->second);
+  pick();
+  if (out.size() < want && here.truncated) {
+    // The other robots or dead ends took too many of the best: rank every site from here, once.
+    here = rankFrom(from, progress_weight, std::numeric_limits<std::size_t>::max());
+    pick();
   }
-  if (out.empty()) reject("the sites within reach are taken by other robots");
+  if (out.empty()) {
+    reject(dead_ends > 0 ? "every site ahead within reach is a dead end"
+                         : "the sites within reach are taken by other robots");
+  }
 }
 
 StanceVerdict ClimbProblem::arrive(std::span<const std::uint32_t> stance) const {

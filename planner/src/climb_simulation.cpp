@@ -49,6 +49,7 @@ struct Robot {
   int hops{0};            // hops of this robot begun (plan order)
   bool fail_next{false};  // this flight's grip fails
   bool recovery{false};   // this flight is a recovery hop
+  long site{-1};          // the grip site it holds or flies to (-1: none named)
   double fall_time{0.0};
 };
 
@@ -69,10 +70,13 @@ class Climb {
                                               plan.scenario.microspines.pull_off_fraction);
     const auto n = plan.start_W.size();
     robots_.resize(n);
+    grips_.assign(n, grip_);
     for (std::size_t r = 0; r < n; ++r) {
       robots_[r].s.p_W = plan.start_W[r];
       robots_[r].s.mass = plan.scenario.robot.mass;
       robots_[r].target = plan.start_W[r];
+      robots_[r].site = r < plan.start_sites.size() ? plan.start_sites[r] : -1;
+      grips_[r] = gripOf(robots_[r].site);
     }
     pos_.assign(n, Eigen::Vector3d::Zero());
     vel_.assign(n, Eigen::Vector3d::Zero());
@@ -87,6 +91,14 @@ class Climb {
   ClimbSimulation run();
 
  private:
+  // What an anchor on site \p site holds: the site's own grip when the options name the
+  // plan's sites, else the flat wall's.
+  [[nodiscard]] dynamics::GripCapacity gripOf(long site) const {
+    if (o_.sites && site >= 0 && static_cast<std::size_t>(site) < o_.sites->size()) {
+      return o_.sites->site(static_cast<std::size_t>(site)).grip;
+    }
+    return grip_;
+  }
   // The formation at (t, x): positions, velocities and the tethers.
   void load(const State& x) {
     if (cache_valid_ && x.size() == cache_x_.size() && x == cache_x_) return;
@@ -202,6 +214,7 @@ class Climb {
   dynamics::FormationTethers tethers_;
   dynamics::Dopri5<State> dopri_;
   dynamics::GripCapacity grip_{};
+  std::vector<dynamics::GripCapacity> grips_;  // per robot, of the site it holds
   const Eigen::Matrix3d along_wall_{Eigen::Vector3d(1.0, 0.0, 1.0).asDiagonal()};
   std::vector<Robot> robots_;
   std::vector<std::size_t> moving_;
@@ -221,8 +234,8 @@ void Climb::measure(double /*t*/, const State& x) {
   const auto& ts = tethers_.state();
   for (std::size_t r = 0; r < robots_.size(); ++r) {
     if (robots_[r].mode != Mode::kAnchored) continue;
-    const double u = grip_.utilisation(wallForce(r));
-    const double load_n = u * grip_.shear;
+    const double u = grips_[r].utilisation(wallForce(r));
+    const double load_n = u * grips_[r].shear;
     out_.peak_anchor_load_per_robot[r] = std::max(out_.peak_anchor_load_per_robot[r], load_n);
     out_.peak_anchor_load = std::max(out_.peak_anchor_load, load_n);
     if (u > 0.0) min_util_inv_ = std::min(min_util_inv_, 1.0 / u);
@@ -275,7 +288,7 @@ Outcome Climb::advance(double t_end, bool hang) {
     load(x);
     bool released = false;
     for (std::size_t r = 0; r < robots_.size(); ++r) {
-      if (robots_[r].mode == Mode::kAnchored && grip_.utilisation(wallForce(r)) > 1.0) {
+      if (robots_[r].mode == Mode::kAnchored && grips_[r].utilisation(wallForce(r)) > 1.0) {
         released = true;
         if (!letGo(r, t_)) {
           fell(t_, "every anchor let go at t = " + formatNumber(t_, 5) + " s: the formation falls");
@@ -303,7 +316,7 @@ Outcome Climb::advance(double t_end, bool hang) {
       events.push_back({.g =
                             [this, r](double, const State& xs) {
                               load(xs);
-                              return grip_.utilisation(wallForce(r)) - 1.0;
+                              return grips_[r].utilisation(wallForce(r)) - 1.0;
                             },
                         .direction = dynamics::EventDirection::kRising,
                         .terminal = true,
@@ -459,6 +472,7 @@ void Climb::touchdown(std::size_t r, double t) {
     return;
   }
   b.mode = Mode::kAnchored;
+  grips_[r] = gripOf(b.site);
   b.s.v_W.setZero();
   b.s.w_B.setZero();
   out_.max_site_offset = std::max(out_.max_site_offset, (b.s.p_W - b.target).norm());
@@ -617,6 +631,7 @@ ClimbSimulation Climb::run() {
       takeOff(r, std::move(profile), start + delay, target, false);
       b.target = h.to_W;
       b.delta = h.to_W - h.from_W;
+      b.site = h.to_site;
       group.push_back(r);
       ++k;
     }

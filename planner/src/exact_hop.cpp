@@ -2,6 +2,7 @@
 
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/dynamics/hop_shooting.hpp"
 
 namespace cliffhop::planner {
 
@@ -17,7 +18,15 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   req.start_W = sites.robotCentre(from, r);
   req.target_W = sites.robotCentre(to, r);
   req.terrain = sites.clearance();
-  const dynamics::HopSolution hop = dynamics::optimizeHop(req);
+  dynamics::HopSolution hop = dynamics::optimizeHop(req);
+  if (hop.status == dynamics::HopStatus::kNotConverged ||
+      hop.status == dynamics::HopStatus::kInfeasible) {
+    // Ipopt's collocation stalls on a few hops about rough rock (a local infeasibility of the
+    // clearance rows): the second optimiser, shooting (coast-only, then with a braking burn),
+    // from its own guess.
+    dynamics::HopSolution shot = dynamics::optimizeHopShooting(req);
+    if (shot.status == dynamics::HopStatus::kOptimal) hop = std::move(shot);
+  }
   const Eigen::Vector3d& p = sites.site(to).position;
   if (hop.status != dynamics::HopStatus::kOptimal) {
     why = "robot " + std::to_string(robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) + ", " +
@@ -41,6 +50,7 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   ph.duration = hop.flight_time;
   ph.propellant = hop.propellant;
   ph.mass_before = mass;
+  ph.solver = hop.solver;
   for (const dynamics::HopNode& node : hop.nodes) ph.thrust.push_back({node.t, node.thrust_W});
   return ph;
 }

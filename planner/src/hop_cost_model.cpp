@@ -39,6 +39,8 @@ HopCostModel::HopCostModel(const dynamics::RobotParams& robot,
         req.limits = limits;
         req.start_W = Eigen::Vector3d(0.0, robot.radius(), 0.0);
         req.target_W = Eigen::Vector3d(across, robot.radius(), rise);
+        // Level, sideways and downward hops land too fast on a coast: these end with a
+        // braking burn (Brake::kWhenNeeded, as the exact hop does).
         const dynamics::HopSolution s = dynamics::optimizeHopShooting(req);
         if (s.status != dynamics::HopStatus::kOptimal) continue;
         table_[static_cast<std::size_t>((k * n_rise_ + i) * n_across_ + j)] =

@@ -126,6 +126,7 @@ nlohmann::ordered_json toJson(const Plan& p) {
     o["propellant_kg"] = h.propellant;
     o["mass_before_kg"] = h.mass_before;
     o["contingency_margin"] = h.contingency_margin;
+    o["solver"] = h.solver;
     auto th = nlohmann::ordered_json::array();
     for (const ThrustPoint& t : h.thrust)
       th.push_back({{"t_s", t.t}, {"thrust_n", vec(t.thrust_W)}});
@@ -200,6 +201,13 @@ Plan planFromJson(const nlohmann::json& j, const std::string& source) {
     if (h.propellant < 0.0) rd.fail(path + ".propellant_kg", "must be >= 0 kg");
     h.mass_before = rd.number(o, "mass_before_kg", path);
     h.contingency_margin = rd.number(o, "contingency_margin", path);
+    if (o.contains("solver")) {
+      const auto& sv = o.at("solver");
+      if (!sv.is_string() || (sv != "ipopt" && sv != "nlopt-slsqp")) {
+        rd.fail(path + ".solver", "must be \"ipopt\" or \"nlopt-slsqp\", got " + sv.dump());
+      }
+      h.solver = sv.get<std::string>();
+    }
     const auto& th = rd.array(o, "thrust_profile", path);
     double last_t = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < th.size(); ++i) {

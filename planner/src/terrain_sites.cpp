@@ -1,13 +1,36 @@
 #include "cliffhop/planner/terrain_sites.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cliffhop::planner {
 
+namespace {
+
+// Out along the normal from radius until the sphere clears the rock: a fixed-point iteration
+// on the distance (each step moves the centre by the sphere's overlap), at most kMaxStandoff.
+constexpr double kMaxStandoff = 0.5;   // [m]
+constexpr double kStandoffTol = 1e-3;  // [m]
+
+double standoffOf(const terrain::ClearanceFunction& distance, const Eigen::Vector3d& p,
+                  const Eigen::Vector3d& n, double radius) {
+  double extra = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const double overlap = radius - distance(p + (radius + extra) * n, nullptr);
+    if (overlap <= kStandoffTol) break;
+    extra = std::min(extra + overlap, kMaxStandoff);
+    if (extra >= kMaxStandoff) break;
+  }
+  return extra;
+}
+
+}  // namespace
+
 TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, double robot_mass,
-                           double gravity)
+                           double robot_radius, double gravity)
     : terrain_(std::move(terrain)) {
   const double weight = robot_mass * gravity;
+  const terrain::ClearanceFunction distance = terrain_->clearance();
   sites_.reserve(terrain_->sites().size());
   for (const terrain::GripSite& g : terrain_->sites()) {
     PlannerSite p;
@@ -21,6 +44,8 @@ TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, doub
     } else {
       p.p_grip = g.force_mean >= weight ? 1.0 : 0.0;
     }
+    p.standoff =
+        robot_radius > 0.0 ? standoffOf(distance, p.position, p.normal, robot_radius) : 0.0;
     sites_.push_back(p);
   }
 }

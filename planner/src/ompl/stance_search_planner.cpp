@@ -112,6 +112,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   expansions_ = generated_ = 0;
   const int n = p.robots();
   const int at_once = p.rules().hop_at_once;
+  const int lowest = std::max({p.rules().lowest_robots, at_once, 1});
 
   std::vector<Stance> committed{
       Stance(space->stance(start_state).begin(), space->stance(start_state).end())};
@@ -160,13 +161,19 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
       }
       if (++seg_expansions > max_expansions_) break;
       ++expansions_;
-      const std::vector<int> movers = p.movers(stance);
-      if (static_cast<int>(movers.size()) < at_once) continue;
-      per_mover.assign(movers.size(), {});
-      for (std::size_t m = 0; m < movers.size(); ++m) {
-        p.candidates(stance, movers[m], weight, per_mover[m]);
-        if (at_once > 1 && per_mover[m].size() > 4) per_mover[m].resize(4);
+      // The lowest robots that have a move to make (a robot with none is passed over for the
+      // next lowest, so that the others may open the way for it).
+      std::vector<int> movers;
+      per_mover.clear();
+      for (int robot : p.movers(stance, true)) {
+        if (static_cast<int>(movers.size()) >= lowest) break;
+        p.candidates(stance, robot, weight, cands);
+        if (cands.empty()) continue;
+        if (at_once > 1 && cands.size() > 4) cands.resize(4);
+        movers.push_back(robot);
+        per_mover.push_back(cands);
       }
+      if (static_cast<int>(movers.size()) < at_once) continue;
       combinations(static_cast<int>(movers.size()), at_once, combos);
       for (const std::vector<int>& combo : combos) {
         // The product of the chosen movers' candidates, odometer order.

@@ -49,10 +49,12 @@ struct ClimbRules {
   /// Only the robots farthest from the goal may hop (a climbing formation keeps together).
   int lowest_robots{2};
   int hop_at_once{1};  ///< robots hopping together
-  /// Interior points of a hop's nominal arc must clear the terrain by the robot's radius less
-  /// this [m] (the exact hop then bends the arc out as far as it needs).
+  /// Interior points of the chord between a hop's end centres must clear the terrain by the
+  /// robot's radius less this [m] (a screen: the exact hop then shapes the arc as it needs).
   double arc_allowance{0.02};
   double route_cell{1.0};  ///< cell size of the coarse route [m]
+  /// Offer no landing site from which the robot could not hop on (one hop of look-ahead).
+  bool look_ahead{true};
   StanceOptions stance{};
 };
 
@@ -103,8 +105,11 @@ class ClimbProblem {
   /// Height of the lowest robot of \p stance above the start [m].
   [[nodiscard]] double heightClimbed(std::span<const std::uint32_t> stance) const;
 
-  /// The robots allowed to hop next from \p stance, farthest from the goal first.
-  [[nodiscard]] std::vector<int> movers(std::span<const std::uint32_t> stance) const;
+  /// The robots allowed to hop next from \p stance, farthest from the goal first: the
+  /// lowest_robots of them, or with \p every all that have still to go (for a search that
+  /// skips those with no move to make and takes the next).
+  [[nodiscard]] std::vector<int> movers(std::span<const std::uint32_t> stance,
+                                        bool every = false) const;
   /// Landing sites for robot \p robot's hop from \p stance: usable, within reach, making
   /// at least min_rise of progress, not overlapping another robot, costed by the table and
   /// with an arc that clears the terrain; the best candidates_per_robot of them, best first,
@@ -139,6 +144,7 @@ class ClimbProblem {
 
  private:
   void buildRoute();
+  // Does the chord of a hop from centre a to centre b clear the terrain (ends excepted)?
   [[nodiscard]] bool arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   // The best landing sites from one site, ignoring the other robots, with clear arcs.
   struct FromSite {

@@ -34,6 +34,7 @@
 
 #include "cliffhop/dynamics/integrator.hpp"
 #include "cliffhop/planner/plan.hpp"
+#include "cliffhop/planner/site_source.hpp"
 
 namespace cliffhop::planner {
 
@@ -67,6 +68,10 @@ struct SimulationOptions {
   double wall_drag{3.0};
   /// Grip of the flat wall in spines when the plan carries none (cmd plan's default).
   double default_wall_spines{30.0};
+  /// The sites the plan was made on (a terrain's): each anchor then holds what its site holds
+  /// (the plan's start_sites and to_site), instead of the flat wall's grip. Must outlive the
+  /// simulation; null for the flat wall.
+  const SiteSource* sites{nullptr};
   SimulationProgress progress{};
 };
 
@@ -133,8 +138,10 @@ struct ClimbSimulation {
 void validateFailGrips(const Plan& plan, const std::vector<FailGrip>& fail,
                        const std::string& option = "--fail-grip");
 
-/// Simulate \p plan. A plan made on a terrain is simulated without its relief and with
-/// SimulationOptions::default_wall_spines grips. Throws InputError for bad options.
+/// Simulate \p plan. A plan made on a terrain is simulated with its sites' grips when
+/// SimulationOptions::sites is given (and default_wall_spines grips otherwise); the relief
+/// itself is not a contact surface of the simulation: robots land at their planned times where
+/// their profiles take them. Throws InputError for bad options.
 [[nodiscard]] ClimbSimulation simulateClimb(const Plan& plan,
                                             const SimulationOptions& options = {});
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file exact_hop.hpp
 /// A planned hop solved exactly: the search and the fixed gait choose where a robot hops, this
-/// optimises the hop (Ipopt, with the terrain's clearance) at the robot's mass and makes it a
-/// hop of the plan, with its thrust profile.
+/// optimises the hop (Ipopt, with the terrain's clearance; NLopt's shooting where Ipopt does
+/// not converge) at the robot's mass and makes it a hop of the plan, with its thrust profile.
 
 #include <cstdint>
 #include <optional>

@@ -2,7 +2,9 @@
 /// \file hop_cost_model.hpp
 /// A fast cost model of hops for the search: least propellant and flight time over a grid of
 /// (rise, distance across, take-off mass), each entry an optimised hop (NLopt shooting, which
-/// agrees with Ipopt's collocation within 0.002 %), interpolated in between. The search costs
+/// agrees with Ipopt's collocation within 0.002 %; for the level, sideways and downward hops
+/// that cannot land slowly enough on a coast, shooting with a final braking burn), interpolated
+/// in between. The search costs
 /// thousands of candidate hops per second from it; the final plan's hops are solved exactly.
 
 #include <optional>

@@ -38,6 +38,9 @@ struct PlannedHop {
   /// robot failed to grip and hung from the tethers (>= 1: the formation holds it).
   double contingency_margin{0.0};
   std::vector<ThrustPoint> thrust;  ///< the optimised profile
+  /// Optimiser that made the profile: "ipopt" (collocation), or "nlopt-slsqp" (shooting) for
+  /// the few hops Ipopt does not converge on. JSON key "solver", optional ("ipopt").
+  std::string solver{"ipopt"};
 };
 
 /// Totals of a plan.

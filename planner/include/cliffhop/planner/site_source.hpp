@@ -24,6 +24,9 @@ struct PlannerSite {
   /// Probability that a robot landing here grips (its holding force exceeds its weight) [-].
   double p_grip{1.0};
   bool usable{true};  ///< false: never land here
+  /// How much farther out than its radius along the normal the centre of the source's robot
+  /// sits when it grips here, because rock beside the site keeps the sphere off it [m].
+  double standoff{0.0};
 };
 
 /// A set of grip sites with neighbourhood queries.
@@ -42,9 +45,11 @@ class SiteSource {
                                                            double radius) const;
   /// Terrain clearance for hop arcs; empty: the flat wall y = 0 of the hop optimiser.
   [[nodiscard]] virtual std::optional<dynamics::ClearanceQuery> clearance() const = 0;
-  /// Centre of a robot of radius \p radius [m] gripping site \p i [m].
+  /// Centre of a robot of radius \p radius [m] gripping site \p i [m]: out along the site's
+  /// normal by the radius and the site's standoff (which is for the robot the source was made
+  /// for).
   [[nodiscard]] Eigen::Vector3d robotCentre(std::size_t i, double radius) const {
-    return site(i).position + radius * site(i).normal;
+    return site(i).position + (radius + site(i).standoff) * site(i).normal;
   }
 };
 

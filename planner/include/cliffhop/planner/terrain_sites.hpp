@@ -17,9 +17,16 @@ namespace cliffhop::planner {
 /// slope is in its rating, not rotated into the statics). The probability that a robot of
 /// mass \p robot_mass grips a site is that of its holding force exceeding the robot's weight,
 /// from the site's mean and spread of holding force (normal approximation).
+///
+/// A sphere of radius \p robot_radius gripping a site in a hollow cannot sit with its centre
+/// one radius out along the site's normal: the rock beside the site would be inside it. Each
+/// site's standoff moves the centre out along the normal until the sphere clears the height
+/// field (by 1 mm less than its radius at most), so that the robot's centre at a grip is
+/// where the sphere rests and the hop arcs that leave it start clear.
 class TerrainSites final : public SiteSource {
  public:
-  TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, double robot_mass, double gravity);
+  TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, double robot_mass,
+               double robot_radius, double gravity);
 
   [[nodiscard]] std::size_t size() const override { return sites_.size(); }
   [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
