@@ -1,11 +1,13 @@
 #include "cliffhop/planner/climb_problem.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <queue>
 
+#include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 
@@ -70,7 +72,52 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   goal_z_ = z0_ + goal_height_;
   per_metre_ = objective_.propellant * costs_.leastPropellantPerMetre(scenario_.robot.dryMass()) +
                objective_.time * costs_.leastTimePerMetre();
+  const dynamics::TetherNetwork net(scenario_.tethers, checker_.centres(start_));
+  for (const std::array<int, 2>& e : net.edges()) {
+    if (e[0] == 0 || e[1] == 0) {
+      hub_robots_.push_back(std::max(e[0], e[1]) - 1);
+    } else {
+      robot_pairs_.push_back({e[0] - 1, e[1] - 1});
+    }
+  }
   buildRoute();
+}
+
+bool ClimbProblem::slackInFlight(std::span<const std::uint32_t> from,
+                                 std::span<const std::uint32_t> to) const {
+  if (rules_.flight_slack < 0.0) return true;
+  const double reach = scenario_.tethers.rest_length + rules_.flight_slack;
+  const double r = scenario_.robot.radius();
+  const std::size_t n = from.size();
+  std::array<Eigen::Vector3d, kMaxStanceRobots> a, b, p;
+  for (std::size_t k = 0; k < n; ++k) {
+    a[k] = sites_.robotCentre(from[k], r);
+    b[k] = sites_.robotCentre(to[k], r);
+  }
+  std::array<Eigen::Vector3d, kMaxStanceRobots> tied;
+  for (double s : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    for (std::size_t k = 0; k < n; ++k) p[k] = a[k] + s * (b[k] - a[k]);
+    for (const std::array<int, 2>& e : robot_pairs_) {
+      if ((p[static_cast<std::size_t>(e[0])] - p[static_cast<std::size_t>(e[1])]).norm() > reach)
+        return false;
+    }
+    if (hub_robots_.empty()) continue;
+    // Quick accept: the centroid reaches them all; else the smallest ball decides.
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < hub_robots_.size(); ++k) {
+      tied[k] = p[static_cast<std::size_t>(hub_robots_[k])];
+      centroid += tied[k];
+    }
+    centroid /= static_cast<double>(hub_robots_.size());
+    double farthest = 0.0;
+    for (std::size_t k = 0; k < hub_robots_.size(); ++k) {
+      farthest = std::max(farthest, (tied[k] - centroid).norm());
+    }
+    if (farthest <= reach) continue;
+    const std::span<const Eigen::Vector3d> pts(tied.data(), hub_robots_.size());
+    if (enclosingBall(pts).radius > reach) return false;
+  }
+  return true;
 }
 
 void ClimbProblem::buildRoute() {

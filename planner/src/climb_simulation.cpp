@@ -550,6 +550,7 @@ bool Climb::hangAndRecover(double& delay) {
     req.limits.touchdown_speed_max = plan_.scenario.microspines.touchdown_speed_max;
     req.start_W = b.s.p_W;
     req.target_W = b.target;
+    if (o_.sites) req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
     const Eigen::Vector3d site = b.target;
     std::vector<dynamics::ThrustNode> profile;
     double best = std::numeric_limits<double>::infinity();

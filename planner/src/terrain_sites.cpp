@@ -7,18 +7,21 @@ namespace cliffhop::planner {
 
 namespace {
 
-// Out along the normal from radius until the sphere clears the rock: a fixed-point iteration
-// on the distance (each step moves the centre by the sphere's overlap), at most kMaxStandoff.
+// Out along the normal from radius until the sphere clears the rock: Newton on the distance
+// along the normal (its slope there is the distance gradient's normal component, kept from
+// falling below kMinSlope where the rock runs along the normal), at most kMaxStandoff.
 constexpr double kMaxStandoff = 0.5;   // [m]
 constexpr double kStandoffTol = 1e-3;  // [m]
+constexpr double kMinSlope = 0.1;      // [-]
 
 double standoffOf(const terrain::ClearanceFunction& distance, const Eigen::Vector3d& p,
                   const Eigen::Vector3d& n, double radius) {
   double extra = 0.0;
-  for (int k = 0; k < 20; ++k) {
-    const double overlap = radius - distance(p + (radius + extra) * n, nullptr);
+  for (int k = 0; k < 50; ++k) {
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+    const double overlap = radius - distance(p + (radius + extra) * n, &grad);
     if (overlap <= kStandoffTol) break;
-    extra = std::min(extra + overlap, kMaxStandoff);
+    extra = std::min(extra + overlap / std::max(grad.dot(n), kMinSlope), kMaxStandoff);
     if (extra >= kMaxStandoff) break;
   }
   return extra;

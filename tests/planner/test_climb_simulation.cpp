@@ -140,6 +140,26 @@ TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {
   EXPECT_THAT(sim.message, HasSubstr("falls"));
 }
 
+TEST(ClimbSimulation, EachAnchorHoldsWhatItsSiteHolds) {
+  // The plan's 30-spine grips hold a slipping robot's fall (AFailedGripHangsAndRecovers); the
+  // same sites rated at 10 spines a grip (given as the plan's site source, as a terrain's are)
+  // do not.
+  const Plan& plan = shortPlan();
+  const Scenario s = gaitScenario();
+  const FlatWallSites weak(-0.5, 2.0, -0.2, 6.0, 0.01,
+                           dynamics::GripCapacity::isotropic(10.0 * s.microspines.capacity_mean,
+                                                             s.microspines.pull_off_fraction));
+  SimulationOptions o;
+  o.fail_grips = {{1, 1}};
+  const ClimbSimulation strong = simulateClimb(plan, o);
+  EXPECT_TRUE(strong.succeeded) << strong.message;
+  o.sites = &weak;
+  const ClimbSimulation sim = simulateClimb(plan, o);
+  EXPECT_FALSE(sim.succeeded);
+  EXPECT_FALSE(sim.let_go.empty());
+  EXPECT_THAT(sim.message, HasSubstr("falls"));
+}
+
 TEST(ClimbSimulation, FailGripSpecsAreChecked) {
   const FailGrip f = parseFailGrip("robot=2,hop=3");
   EXPECT_EQ(f.robot, 2);

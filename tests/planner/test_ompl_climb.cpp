@@ -12,6 +12,7 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
+#include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/ompl/climb_objectives.hpp"
@@ -91,6 +92,41 @@ TEST(ClimbProblem, OnAFlatWallTheDistanceToGoIsTheHeightToClimb) {
     const double z = c.sites.site(i).position.z();
     EXPECT_NEAR(p.toGo(static_cast<std::uint32_t>(i)), std::max(0.0, goal_z - z), 1e-9) << i;
   }
+}
+
+TEST(ClimbProblem, TethersMustBeAbleToStaySlackInFlight) {
+  // The start is the paper's 1.5 m square: its robots fit in a ball of radius 1.06 m (half the
+  // diagonal) about the hub. With tethers of rest length 1.1 m all can be slack. Robot 4, at
+  // the square's lower left corner, hopping 0.3 m up keeps the four in that ball; hopping
+  // 0.5 m out to the left it is 2.5 m from the opposite corner: no ball of 1.1 m holds them.
+  Climb c(3.0);
+  c.scenario.tethers.rest_length = 1.1;
+  const ClimbProblem p(c.scenario, c.sites, marsTable(), c.problem->start(), 3.0);
+  const std::vector<std::uint32_t> a = p.start();
+  const double r = c.scenario.robot.radius();
+  auto moved = [&](const Eigen::Vector3d& by) {
+    std::vector<std::uint32_t> b = a;
+    b[3] = *c.sites.nearestUsable(c.sites.site(a[3]).position + by, 0.06);
+    return b;
+  };
+  const auto up = moved({0.0, 0.0, 0.3});
+  const auto out = moved({-0.5, 0.0, 0.0});
+  auto radius = [&](const std::vector<std::uint32_t>& stance) {
+    std::vector<Eigen::Vector3d> centres;
+    for (std::uint32_t s : stance) centres.push_back(c.sites.robotCentre(s, r));
+    return enclosingBall(centres).radius;
+  };
+  EXPECT_NEAR(radius(a), 1.5 / std::sqrt(2.0), 0.01);
+  EXPECT_LT(radius(up), 1.1);
+  EXPECT_GT(radius(out), 1.1);
+  EXPECT_TRUE(p.slackInFlight(a, a));
+  EXPECT_TRUE(p.slackInFlight(a, up));
+  EXPECT_FALSE(p.slackInFlight(a, out));
+  // The rule is the motion validator's: the search never takes that hop.
+  ClimbRules off;
+  off.flight_slack = -1.0;
+  const ClimbProblem unruled(c.scenario, c.sites, marsTable(), a, 3.0, off);
+  EXPECT_TRUE(unruled.slackInFlight(a, out));
 }
 
 TEST(ClimbProblem, TheCoarseRouteGoesRoundASlabThroughItsGap) {

@@ -56,6 +56,11 @@ bool HopMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
       return false;
     }
   }
+  if (!p.slackInFlight(a, b)) {
+    p.reject("a tether would go taut in flight");
+    ++invalid_;
+    return false;
+  }
   if (!p.leave(a, mask).valid || !p.arrive(b).valid) {
     ++invalid_;
     return false;

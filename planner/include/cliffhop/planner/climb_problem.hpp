@@ -13,6 +13,7 @@
 /// cell centres and never below its height under the goal, measures progress: on a flat wall
 /// it is the height still to climb, around a slab it is the way round.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <span>
@@ -55,6 +56,12 @@ struct ClimbRules {
   double route_cell{1.0};  ///< cell size of the coarse route [m]
   /// Offer no landing site from which the robot could not hop on (one hop of look-ahead).
   bool look_ahead{true};
+  /// Every tether must be able to stay slack while robots fly (the hop optimiser knows no
+  /// tether pull; 1 cm taut pulls 1 N, which over a 1.5 s hop of a 3 kg robot moves its
+  /// landing by decimetres): along the chords of the hops, the robots tied to the hub fit in a
+  /// ball of the rest length plus this, and robots tied to each other lie within it [m].
+  /// Negative: no such rule.
+  double flight_slack{0.0};
   StanceOptions stance{};
 };
 
@@ -121,6 +128,10 @@ class ClimbProblem {
   /// when \p why is given, the reason.
   [[nodiscard]] std::optional<HopCost> hop(std::uint32_t from, std::uint32_t to,
                                            std::string* why = nullptr) const;
+  /// Can every tether stay slack while the robots that differ between \p from and \p to fly
+  /// the chords of their hops (ClimbRules::flight_slack)?
+  [[nodiscard]] bool slackInFlight(std::span<const std::uint32_t> from,
+                                   std::span<const std::uint32_t> to) const;
   /// Objective cost of a hop landing on site \p to.
   [[nodiscard]] double hopObjective(const HopCost& cost, std::uint32_t to) const;
 
@@ -167,6 +178,9 @@ class ClimbProblem {
   double z0_{0.0};
   double goal_z_{0.0};
   double per_metre_{0.0};
+  // Tethers: robots (0-based) tied to the hub, and pairs tied to each other.
+  std::vector<int> hub_robots_;
+  std::vector<std::array<int, 2>> robot_pairs_;
   // Coarse route.
   double x_min_{0.0}, z_min_{0.0};
   int nx_{0}, nz_{0};

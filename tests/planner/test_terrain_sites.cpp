@@ -1,0 +1,75 @@
+// A generated cliff as the planner's site source: where a robot rests at a grip, and a climb
+// planned on it with every hop solved exactly.
+#include "cliffhop/planner/terrain_sites.hpp"
+
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/stance_search.hpp"
+#include "cliffhop/terrain/cliff.hpp"
+
+namespace cliffhop::planner {
+namespace {
+
+std::shared_ptr<const terrain::Terrain> smallCliff() {
+  static const auto t = [] {
+    terrain::CliffParams cp;
+    cp.width = 12.0;
+    cp.height = 24.0;
+    cp.seed = 3;
+    return std::make_shared<const terrain::Terrain>(
+        terrain::generateCliff(cp, defaultScenario().microspines));
+  }();
+  return t;
+}
+
+TEST(TerrainSites, ARobotRestsWhereItsSphereClearsTheRock) {
+  const Scenario s = defaultScenario();
+  const double r = s.robot.radius();
+  const TerrainSites sites(smallCliff(), s.robot.mass, r, s.body.surface_gravity);
+  const TerrainSites bare(smallCliff(), s.robot.mass, 0.0, s.body.surface_gravity);
+  const auto clearance = sites.clearance();
+  ASSERT_TRUE(clearance);
+  std::size_t pushed = 0, inside_without = 0;
+  for (std::size_t i = 0; i < sites.size(); i += 7) {
+    const PlannerSite& p = sites.site(i);
+    EXPECT_GE(p.standoff, 0.0);
+    EXPECT_EQ(bare.site(i).standoff, 0.0);
+    // Within 1 mm of resting against the rock (or at the 0.5 m cap, in a crack).
+    const double d = clearance->distance(sites.robotCentre(i, r), nullptr);
+    if (p.standoff < 0.5) {
+      EXPECT_GE(d, r - 1.5e-3) << i;
+    }
+    if (p.standoff > 0.0) ++pushed;
+    if (clearance->distance(bare.robotCentre(i, r), nullptr) < r - 1e-3) ++inside_without;
+  }
+  // The relief is rough at the robot's scale: one radius out along the normal, many spheres
+  // would sit in the rock.
+  EXPECT_GT(inside_without, 0u);
+  EXPECT_GE(pushed, inside_without);
+}
+
+TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
+  const Scenario s = defaultScenario();
+  const TerrainSites sites(smallCliff(), s.robot.mass, s.robot.radius(), s.body.surface_gravity);
+  dynamics::HopLimits limits;
+  limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+  const HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
+  std::string why;
+  const auto start = startStance(s, sites, 0.35, why);
+  ASSERT_FALSE(start.empty()) << why;
+  const SearchResult found = searchStances(s, sites, table, start, 8.0, SearchOptions{});
+  ASSERT_TRUE(found.solved) << found.reason;
+  const PlanResult plan = planFromSearch(s, sites, found, 8.0, "stance-search", "propellant");
+  ASSERT_TRUE(plan.solved) << plan.reason;
+  EXPECT_GE(plan.plan.totals.height_climbed, 8.0 - 0.35);
+  for (const PlannedHop& h : plan.plan.hops) {
+    EXPECT_GT(h.propellant, 0.0);
+    EXPECT_GE(h.contingency_margin, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace cliffhop::planner
