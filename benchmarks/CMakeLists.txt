@@ -29,3 +29,9 @@ if(OMPL_BENCHMARK_STATISTICS)
             ${CMAKE_CURRENT_BINARY_DIR}/planner-arena-test)
   set_tests_properties(planner_arena PROPERTIES TIMEOUT 300)
 endif()
+
+# The main job's 60 s target (plan, optimise and validate 254 m on the default cliff): one run
+# of 30-60 s, not a Google Benchmark (benchmarks/run runs it once).
+add_executable(climb_cliff climb_cliff.cpp)
+target_link_libraries(climb_cliff PRIVATE cliffhop::planner nlohmann_json::nlohmann_json
+  cliffhop::build_flags)

@@ -1,0 +1,160 @@
+// The main job's speed target (issue 6): plan the paper's climb of 4 robots on Mars (254 m)
+// on the default generated cliff, optimise every hop exactly, and validate the plan by
+// simulating the whole climb, on one core, in at most 60 s. Prints each phase's wall and CPU
+// time and what it produced; --json for a script. Not a Google Benchmark: one run is 30-60 s.
+//
+//   climb_cliff [--goal M] [--seed N] [--json]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cliffhop/core/format.hpp"
+#include "cliffhop/planner/climb_simulation.hpp"
+#include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/stance_search.hpp"
+#include "cliffhop/planner/terrain_sites.hpp"
+#include "cliffhop/terrain/cliff.hpp"
+
+namespace {
+
+using namespace cliffhop;
+
+struct Clock {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  std::clock_t cpu = std::clock();
+};
+
+struct Phase {
+  std::string name;
+  double wall_s{0.0};
+  double cpu_s{0.0};
+  std::string result;
+};
+
+Phase phase(const std::string& name, const Clock& since, std::string result) {
+  const Clock now;
+  return {name, std::chrono::duration<double>(now.wall - since.wall).count(),
+          static_cast<double>(now.cpu - since.cpu) / CLOCKS_PER_SEC, std::move(result)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double goal = 254.0;
+  int seed = 1;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--goal" && i + 1 < argc) {
+      goal = std::atof(argv[++i]);
+    } else if (a == "--seed" && i + 1 < argc) {
+      seed = std::atoi(argv[++i]);
+    } else if (a == "--json") {
+      json = true;
+    } else {
+      std::cerr << "climb_cliff: unknown option '" << a
+                << "'\nusage: climb_cliff [--goal M] [--seed N] [--json]\n";
+      return 2;
+    }
+  }
+  if (!(goal > 0.0) || goal > 290.0) {
+    std::cerr << "climb_cliff: --goal must be in (0, 290] m on the 300 m cliff, got " << goal
+              << "\n";
+    return 2;
+  }
+  const planner::Scenario s = planner::defaultScenario();
+  std::vector<Phase> phases;
+  const Clock total;
+
+  Clock t;
+  terrain::CliffParams cp;  // the default cliff: 20 m x 300 m
+  cp.seed = seed;
+  auto cliff = std::make_shared<const terrain::Terrain>(terrain::generateCliff(cp, s.microspines));
+  const planner::TerrainSites sites(cliff, s.robot.mass, s.robot.radius(), s.body.surface_gravity);
+  phases.push_back(phase("cliff", t, std::to_string(sites.size()) + " sites"));
+
+  t = Clock{};
+  dynamics::HopLimits limits;
+  limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+  const planner::HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
+  phases.push_back(phase("hop table", t,
+                         std::to_string(table.feasibleEntries()) + " of " +
+                             std::to_string(table.entries()) + " entries"));
+
+  t = Clock{};
+  std::string why;
+  const auto start = planner::startStance(s, sites, 0.35, why);
+  if (start.empty()) {
+    std::cerr << "climb_cliff: no start stance: " << why << "\n";
+    return 3;
+  }
+  const planner::SearchResult found =
+      planner::searchStances(s, sites, table, start, goal, planner::SearchOptions{});
+  phases.push_back(phase("search", t,
+                         found.solved ? std::to_string(found.path.size() - 1) + " steps"
+                                      : "not solved: " + found.reason));
+
+  t = Clock{};
+  planner::PlanResult plan =
+      planner::planFromSearch(s, sites, found, goal, "stance-search", "propellant");
+  std::size_t shot = 0;
+  for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
+  phases.push_back(phase("exact hops", t,
+                         plan.solved ? std::to_string(plan.plan.hops.size()) + " hops (" +
+                                           std::to_string(shot) + " by the shooting)"
+                                     : "not solved: " + plan.reason));
+
+  t = Clock{};
+  planner::ClimbSimulation sim;
+  if (plan.solved) {
+    planner::SimulationOptions so;
+    so.sites = &sites;
+    so.sample_interval = 0.0;
+    sim = planner::simulateClimb(plan.plan, so);
+  }
+  phases.push_back(phase("simulation", t,
+                         sim.succeeded
+                             ? "succeeded"
+                             : "failed at " + formatNumber(sim.height, 4) + " m: " + sim.message));
+  const Phase all = phase("total", total, "");
+  const bool planned = plan.solved;
+  const double plan_wall =
+      phases[0].wall_s + phases[1].wall_s + phases[2].wall_s + phases[3].wall_s;
+
+  if (json) {
+    nlohmann::ordered_json j;
+    j["goal_m"] = goal;
+    j["seed"] = seed;
+    for (const Phase& p : phases) {
+      j["phases"].push_back(
+          {{"name", p.name}, {"wall_s", p.wall_s}, {"cpu_s", p.cpu_s}, {"result", p.result}});
+    }
+    j["total_wall_s"] = all.wall_s;
+    j["total_cpu_s"] = all.cpu_s;
+    j["planned"] = planned;
+    j["validated"] = sim.succeeded;
+    j["height_climbed_m"] = plan.plan.totals.height_climbed;
+    j["simulated_height_m"] = sim.height;
+    j["target_s"] = 60.0;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("Plan, optimise and validate %.0f m of 4 robots on the default cliff (seed %d)\n",
+                goal, seed);
+    std::printf("%-12s %9s %9s  %s\n", "phase", "wall [s]", "cpu [s]", "result");
+    for (const Phase& p : phases) {
+      std::printf("%-12s %9.2f %9.2f  %s\n", p.name.c_str(), p.wall_s, p.cpu_s, p.result.c_str());
+    }
+    std::printf(
+        "%-12s %9.2f %9.2f  target 60 s on one core: plan + optimise %s (%.1f s), "
+        "validation %s\n",
+        "total", all.wall_s, all.cpu_s, planned && plan_wall <= 60.0 ? "met" : "not met", plan_wall,
+        sim.succeeded ? "met" : "fails (docs/planner.md, \"Not yet\")");
+  }
+  return planned ? 0 : 3;
+}
