@@ -1,6 +1,7 @@
 // The main job's speed target (issue 6): plan the paper's climb of 4 robots on Mars (254 m)
 // on the default generated cliff, optimise every hop exactly, and validate the plan by
-// simulating the whole climb, on one core, in at most 60 s. Prints each phase's wall and CPU
+// simulating the whole climb, on one core, in at most 60 s (plan: the stance search and every
+// hop solved exactly, planClimb). Prints each phase's wall and CPU
 // time and what it produced; --json for a script. Not a Google Benchmark: one run is 30-60 s.
 //
 //   climb_cliff [--goal M] [--seed N] [--json]
@@ -94,20 +95,14 @@ int main(int argc, char** argv) {
     std::cerr << "climb_cliff: no start stance: " << why << "\n";
     return 3;
   }
-  const planner::SearchResult found =
-      planner::searchStances(s, sites, table, start, goal, planner::SearchOptions{});
-  phases.push_back(phase("search", t,
-                         found.solved ? std::to_string(found.path.size() - 1) + " steps"
-                                      : "not solved: " + found.reason));
-
-  t = Clock{};
   planner::PlanResult plan =
-      planner::planFromSearch(s, sites, found, goal, "stance-search", "propellant");
+      planner::planClimb(s, sites, table, start, goal, planner::SearchOptions{}, "propellant");
   std::size_t shot = 0;
   for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
-  phases.push_back(phase("exact hops", t,
+  phases.push_back(phase("plan", t,
                          plan.solved ? std::to_string(plan.plan.hops.size()) + " hops (" +
-                                           std::to_string(shot) + " by the shooting)"
+                                           std::to_string(shot) + " by the shooting, " +
+                                           std::to_string(plan.repairs) + " replanned round)"
                                      : "not solved: " + plan.reason));
 
   t = Clock{};

@@ -181,9 +181,8 @@ Runner addPlanCommand(CLI::App& app) {
       if (start.empty()) {
         r.reason = why;
       } else {
-        const planner::SearchResult found =
-            planner::searchStances(s, *sites, table, start, o->goal_height, so);
-        r = planner::planFromSearch(s, *sites, found, o->goal_height, o->planner, o->objective);
+        // Every hop solved exactly; one that cannot be is planned round.
+        r = planner::planClimb(s, *sites, table, start, o->goal_height, so, o->objective);
       }
     }
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
@@ -204,6 +203,7 @@ Runner addPlanCommand(CLI::App& app) {
       if (!r.solved) j["reason"] = r.reason;
       j["planner"] = plan.planner;
       j["planning_time_s"] = seconds;
+      j["repairs"] = r.repairs;
       j["totals"] = pj["totals"];
       if (!o->out.empty() && r.solved) j["plan_file"] = o->out;
       printJson(j);
@@ -219,7 +219,11 @@ Runner addPlanCommand(CLI::App& app) {
       std::cout << "  hops " << plan.hops.size() << ", climbed "
                 << formatNumber(t.height_climbed, 5) << " m in " << formatNumber(t.time, 5)
                 << " s, worst contingency margin " << formatNumber(t.worst_contingency_margin, 3)
-                << " (planned in " << formatNumber(seconds, 3) << " s)\n";
+                << " (planned in " << formatNumber(seconds, 3) << " s";
+      if (r.repairs > 0) {
+        std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
+      }
+      std::cout << ")\n";
       Table tab({"robot", "propellant used [g]", "left [g]"});
       for (std::size_t k = 0; k < t.propellant_used.size(); ++k) {
         tab.add({std::to_string(k + 1), formatNumber(t.propellant_used[k] * 1000.0, 5),

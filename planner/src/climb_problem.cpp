@@ -58,6 +58,7 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   }
   if (!(rules_.reach > 0.0)) throw InputError("must be > 0", "reach");
   if (!(rules_.route_cell > 0.0)) throw InputError("must be > 0", "route_cell");
+  std::sort(rules_.banned_hops.begin(), rules_.banned_hops.end());
   if (rules_.hop_at_once < 1 || rules_.hop_at_once >= robots()) {
     throw InputError("must be 1 to " + std::to_string(robots() - 1) + ", got " +
                          std::to_string(rules_.hop_at_once),
@@ -256,8 +257,17 @@ bool ClimbProblem::arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
   return true;
 }
 
+bool ClimbProblem::banned(std::uint32_t from, std::uint32_t to) const {
+  return !rules_.banned_hops.empty() &&
+         std::binary_search(rules_.banned_hops.begin(), rules_.banned_hops.end(), hopKey(from, to));
+}
+
 std::optional<HopCost> ClimbProblem::hop(std::uint32_t from, std::uint32_t to,
                                          std::string* why) const {
+  if (banned(from, to)) {
+    if (why) *why = "the hop cannot be solved exactly";
+    return std::nullopt;
+  }
   const Eigen::Vector3d d = sites_.site(to).position - sites_.site(from).position;
   if (d.norm() > rules_.reach) {
     if (why) *why = "beyond reach";
@@ -291,6 +301,7 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
   std::vector<HopCandidate>& all = out.best;
   for (std::uint32_t t : near) {
     const PlannerSite& site = sites_.site(t);
+    if (banned(from, t)) continue;
     const double gain = toGo(from) - toGo(t);
     if (gain < std::min(rules_.min_rise, toGo(from))) {  // near the goal, reaching it will do
       ++backwards;

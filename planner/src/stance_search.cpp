@@ -33,6 +33,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   rules.lowest_robots = std::max(o.lowest_robots, o.hop_at_once);
   rules.hop_at_once = o.hop_at_once;
   rules.stance = o.stance;
+  rules.banned_hops = o.banned_hops;
   auto problem =
       std::make_shared<const ClimbProblem>(s, sites, costs, start, goal_height, rules, o.objective);
   ompl_climb::ClimbSetup setup(problem);
@@ -104,50 +105,142 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   return out;
 }
 
+namespace {
+
+// Steps a search backs up from a hop that could not be solved exactly before it searches again.
+constexpr std::size_t kRepairBackup = 3;
+
+// Where a plan stood before a step of a path: hops planned, robots' masses, clock.
+struct Checkpoint {
+  std::size_t hops{0};
+  std::vector<double> mass;
+  double clock{0.0};
+};
+
+// Solve the hops of path[1..] exactly onto \p plan, the robots at \p mass [kg] and the clock at
+// \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), its
+// robot in \p failed_robot and why in \p why; \p before, when given, gets the checkpoint
+// before every step (index k - 1 for step k).
+std::size_t solvePath(const Scenario& s, const SiteSource& sites,
+                      const std::vector<SearchStep>& path, Plan& plan, std::vector<double>& mass,
+                      double& clock, int& failed_robot, std::string& why,
+                      std::vector<Checkpoint>* before = nullptr) {
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (before) before->push_back({plan.hops.size(), mass, clock});
+    const SearchStep& prev = path[k - 1];
+    const SearchStep& step = path[k];
+    double longest = 0.0;
+    std::vector<PlannedHop> hops;
+    for (int robot : step.robots) {
+      const auto r = static_cast<std::size_t>(robot);
+      std::optional<PlannedHop> hop =
+          solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why);
+      if (!hop) {
+        failed_robot = robot;
+        return k;
+      }
+      hop->contingency_margin = step.contingency_margin;
+      longest = std::max(longest, hop->duration);
+      hops.push_back(std::move(*hop));
+    }
+    for (PlannedHop& h : hops) {
+      mass[static_cast<std::size_t>(h.robot - 1)] -= h.propellant;
+      plan.hops.push_back(std::move(h));
+    }
+    clock += longest;
+  }
+  return 0;
+}
+
+void startPlan(const Scenario& s, const SiteSource& sites, const std::vector<std::uint32_t>& start,
+               Plan& plan) {
+  plan.scenario = s;
+  for (std::uint32_t site : start) {
+    plan.start_sites.push_back(site);
+    plan.start_W.push_back(sites.robotCentre(site, s.robot.radius()));
+  }
+}
+
+}  // namespace
+
 PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const SearchResult& search,
                           double goal_height, const std::string& planner_name,
                           const std::string& objective_name) {
   PlanResult out;
   Plan& plan = out.plan;
-  plan.scenario = s;
   plan.planner = planner_name;
   plan.objective = objective_name;
   plan.goal_height = goal_height;
+  plan.scenario = s;
   if (search.path.empty()) {
     out.reason = search.reason;
     return out;
   }
-  const std::vector<std::uint32_t>& start = search.path.front().stance;
-  for (std::uint32_t site : start) {
-    plan.start_sites.push_back(site);
-    plan.start_W.push_back(sites.robotCentre(site, s.robot.radius()));
-  }
-  std::vector<double> mass(start.size(), s.robot.mass);
+  startPlan(s, sites, search.path.front().stance, plan);
+  std::vector<double> mass(search.path.front().stance.size(), s.robot.mass);
   double clock = 0.0;
-  for (std::size_t k = 1; k < search.path.size(); ++k) {
-    const SearchStep& prev = search.path[k - 1];
-    const SearchStep& step = search.path[k];
-    double longest = 0.0;
-    for (int robot : step.robots) {
-      const auto r = static_cast<std::size_t>(robot);
-      std::string why;
-      std::optional<PlannedHop> hop =
-          solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why);
-      if (!hop) {
-        out.reason = "step " + std::to_string(k) + " of the search's path: " + why;
-        plan.computeTotals();
-        return out;
-      }
-      hop->contingency_margin = step.contingency_margin;
-      mass[r] -= hop->propellant;
-      longest = std::max(longest, hop->duration);
-      plan.hops.push_back(std::move(*hop));
-    }
-    clock += longest;
-  }
+  int robot = 0;
+  std::string why;
+  const std::size_t failed = solvePath(s, sites, search.path, plan, mass, clock, robot, why);
   plan.computeTotals();
+  if (failed > 0) {
+    out.reason = "step " + std::to_string(failed) + " of the search's path: " + why;
+    return out;
+  }
   out.solved = search.solved;
   if (!out.solved) out.reason = search.reason;
+  return out;
+}
+
+PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
+                     const std::vector<std::uint32_t>& start, double goal_height,
+                     const SearchOptions& options, const std::string& objective_name,
+                     int max_repairs) {
+  PlanResult out;
+  Plan& plan = out.plan;
+  plan.planner = options.planner;
+  plan.objective = objective_name;
+  plan.goal_height = goal_height;
+  plan.scenario = s;
+  auto lowest = [&](const std::vector<std::uint32_t>& stance) {
+    double z = std::numeric_limits<double>::infinity();
+    for (std::uint32_t site : stance) z = std::min(z, sites.site(site).position.z());
+    return z;
+  };
+  const double goal_z = lowest(start) + goal_height;
+  startPlan(s, sites, start, plan);
+  SearchOptions o = options;
+  std::vector<std::uint32_t> from = start;
+  std::vector<double> mass(start.size(), s.robot.mass);
+  double clock = 0.0;
+  for (int repairs = 0;; ++repairs) {
+    const SearchResult found = searchStances(s, sites, costs, from, goal_z - lowest(from), o);
+    int robot = 0;
+    std::string why;
+    std::vector<Checkpoint> before;
+    const std::size_t failed =
+        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before);
+    if (failed == 0) {
+      out.solved = found.solved;
+      if (!out.solved) out.reason = found.reason;
+      break;
+    }
+    if (repairs >= max_repairs) {
+      out.reason = std::to_string(repairs) + " hops could not be solved exactly; the last: " + why;
+      break;
+    }
+    // Ban the hop and go on from a few steps before it (the stance just before may have no
+    // other way on), dropping the hops planned since.
+    const auto r = static_cast<std::size_t>(robot);
+    o.banned_hops.push_back(hopKey(found.path[failed - 1].stance[r], found.path[failed].stance[r]));
+    const std::size_t back = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
+    plan.hops.resize(before[back].hops);
+    mass = before[back].mass;
+    clock = before[back].clock;
+    from = found.path[back].stance;
+    ++out.repairs;
+  }
+  plan.computeTotals();
   return out;
 }
 

@@ -62,6 +62,36 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   EXPECT_GE(plan.plan.totals.worst_contingency_margin, 1.0);
 }
 
+TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
+  // planClimb bans a hop whose exact solve fails and searches on without it: the search must
+  // honour the ban. Ban the first hop of a free search; the next search takes another.
+  const Wall w;
+  const SearchOptions o;
+  const SearchResult free = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, o);
+  ASSERT_TRUE(free.solved) << free.reason;
+  ASSERT_GE(free.path.size(), 2u);
+  const int r = free.path[1].robots.front();
+  const auto ru = static_cast<std::size_t>(r);
+  const std::uint64_t first = hopKey(free.path[0].stance[ru], free.path[1].stance[ru]);
+  SearchOptions banned = o;
+  banned.banned_hops = {first};
+  const SearchResult again = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, banned);
+  ASSERT_TRUE(again.solved) << again.reason;
+  for (std::size_t k = 1; k < again.path.size(); ++k) {
+    for (int q : again.path[k].robots) {
+      const auto qu = static_cast<std::size_t>(q);
+      EXPECT_NE(hopKey(again.path[k - 1].stance[qu], again.path[k].stance[qu]), first) << k;
+    }
+  }
+  // On the flat wall every hop solves: planClimb is the search and its exact hops.
+  const PlanResult plan =
+      planClimb(w.scenario, w.sites, marsTable(), w.start, 3.0, o, "propellant");
+  ASSERT_TRUE(plan.solved) << plan.reason;
+  EXPECT_EQ(plan.repairs, 0);
+  EXPECT_EQ(plan.plan.hops.size(), free.path.size() - 1);
+  EXPECT_GE(plan.plan.totals.height_climbed, 3.0);
+}
+
 TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {
   const Wall w;
   // Plain A* (weight 1) is optimal within its moves: each objective wins on its own measure.

@@ -62,8 +62,16 @@ struct ClimbRules {
   /// ball of the rest length plus this, and robots tied to each other lie within it [m].
   /// Negative: no such rule.
   double flight_slack{0.0};
+  /// Hops the search must not take, (from site << 32) | to site, sorted: hops whose exact
+  /// solve failed, for the search that plans round them.
+  std::vector<std::uint64_t> banned_hops{};
   StanceOptions stance{};
 };
+
+/// The key of hop \p from -> \p to in ClimbRules::banned_hops.
+[[nodiscard]] constexpr std::uint64_t hopKey(std::uint32_t from, std::uint32_t to) {
+  return (std::uint64_t{from} << 32U) | to;
+}
 
 /// A landing site offered for one robot's hop from a stance.
 struct HopCandidate {
@@ -157,6 +165,7 @@ class ClimbProblem {
   void buildRoute();
   // Does the chord of a hop from centre a to centre b clear the terrain (ends excepted)?
   [[nodiscard]] bool arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  [[nodiscard]] bool banned(std::uint32_t from, std::uint32_t to) const;
   // The best landing sites from one site, ignoring the other robots, with clear arcs.
   struct FromSite {
     std::vector<HopCandidate> best;  // best first, at most `keep` of them

@@ -32,6 +32,7 @@ struct PlanResult {
   bool solved{false};  ///< the goal was reached
   std::string reason;  ///< when not: where the search got stuck and why
   Plan plan;           ///< the hops planned (up to where it stopped, when not solved)
+  int repairs{0};      ///< hops the search planned round because no exact solve made them
 };
 
 /// Plan the climb of \p scenario's formation to \p goal_height [m] above its start on

@@ -40,6 +40,8 @@ struct SearchOptions {
   int hop_at_once{1};                 ///< robots hopping together (1: one at a time)
   std::size_t max_expansions{20000};  ///< stances a segment may expand before it gives up
   StanceOptions stance{};
+  /// Hops not to take (hopKey(from, to)): those whose exact solve failed.
+  std::vector<std::uint64_t> banned_hops{};
 };
 
 /// A stance and the hops into it.
@@ -80,5 +82,15 @@ struct SearchResult {
                                         const SearchResult& search, double goal_height,
                                         const std::string& planner_name,
                                         const std::string& objective_name);
+
+/// Search and solve: searchStances, then every hop of its path solved exactly
+/// (planFromSearch's hops); a hop that cannot be solved is banned and the search goes on
+/// from the stance before it, up to \p max_repairs times. The plan's totals count every hop;
+/// its goal is \p goal_height above \p start's lowest site throughout.
+[[nodiscard]] PlanResult planClimb(const Scenario& scenario, const SiteSource& sites,
+                                   const HopCostModel& costs,
+                                   const std::vector<std::uint32_t>& start, double goal_height,
+                                   const SearchOptions& options, const std::string& objective_name,
+                                   int max_repairs = 100);
 
 }  // namespace cliffhop::planner
