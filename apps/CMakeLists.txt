@@ -12,6 +12,8 @@ add_executable(cliffhop
   cliffhop/cmd_simulate.cpp
   cliffhop/cmd_terrain.cpp
   cliffhop/cmd_tradestudy.cpp
+  cliffhop/cmd_reproduce.cpp
+  cliffhop/reproduce.cpp
   cliffhop/replay.cpp
   cliffhop/web_page.cpp)
 target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::build_flags)
@@ -19,7 +21,7 @@ target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::
 # and esbuild and embedded into the binary (cmake/CliffhopWeb.cmake).
 include(CliffhopWeb)
 cliffhop_web_assets(TARGET cliffhop SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/cliffhop/web
-  BUNDLES replay
-  FILES replay.html)
+  BUNDLES replay report
+  FILES replay.html report.html)
 target_include_directories(cliffhop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cliffhop)
 install(TARGETS cliffhop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

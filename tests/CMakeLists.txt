@@ -45,6 +45,13 @@ if(CLIFFHOP_BUILD_APPS)
       ${CLIFFHOP_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/replay_test.mjs
       ${CMAKE_CURRENT_BINARY_DIR}/web/replay)
   set_tests_properties(browser.replay PROPERTIES LABELS browser TIMEOUT 300)
+  # The report of `cliffhop reproduce --quick`: every figure's charts render.
+  add_test(NAME browser.report
+    COMMAND ${CMAKE_COMMAND} -E env CLIFFHOP=$<TARGET_FILE:cliffhop>
+      CLIFFHOP_NODE_MODULES=${CLIFFHOP_WEB_NODE_MODULES}
+      ${CLIFFHOP_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/report_test.mjs
+      ${CMAKE_CURRENT_BINARY_DIR}/web/report)
+  set_tests_properties(browser.report PROPERTIES LABELS browser TIMEOUT 300)
 endif()
 
 # The installed package: install into a scratch prefix, then configure, build and run a small

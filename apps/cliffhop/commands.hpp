@@ -38,4 +38,7 @@ Runner addSimulateCommand(CLI::App& app);
 /// measured fitness.
 Runner addTradeStudyCommand(CLI::App& app);
 
+/// `cliffhop reproduce`: every result of the paper recomputed, as a report page and CSVs.
+Runner addReproduceCommand(CLI::App& app);
+
 }  // namespace cliffhop::app

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(addSimulateCommand(app));
   add(addTerrainCommand(app));
   add(addTradeStudyCommand(app));
+  add(addReproduceCommand(app));
 
   try {
     app.parse(argc, argv);

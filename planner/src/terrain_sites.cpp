@@ -13,6 +13,8 @@ namespace {
 constexpr double kMaxStandoff = 0.5;   // [m]
 constexpr double kStandoffTol = 1e-3;  // [m]
 constexpr double kMinSlope = 0.1;      // [-]
+// The farthest a gripping sphere sits off its site, in radii: farther, its spines miss the rock.
+constexpr double kReachableStandoff = 0.5;
 
 double standoffOf(const terrain::ClearanceFunction& distance, const Eigen::Vector3d& p,
                   const Eigen::Vector3d& n, double radius) {
@@ -34,6 +36,9 @@ TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, doub
     : terrain_(std::move(terrain)) {
   const double weight = robot_mass * gravity;
   const terrain::ClearanceFunction distance = terrain_->clearance();
+  const terrain::HeightField& field = terrain_->heightField();
+  const double x_lo = field.x0();
+  const double x_hi = field.x0() + (field.nx() - 1) * field.spacing();
   sites_.reserve(terrain_->sites().size());
   for (const terrain::GripSite& g : terrain_->sites()) {
     PlannerSite p;
@@ -49,6 +54,13 @@ TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, doub
     }
     p.standoff =
         robot_radius > 0.0 ? standoffOf(distance, p.position, p.normal, robot_radius) : 0.0;
+    // Held off by more than half its radius (a crack, a hollow narrower than the sphere), the
+    // sphere's spines do not reach the site's rock.
+    if (p.standoff > kReachableStandoff * robot_radius) p.usable = false;
+    // A robot gripping beyond the ends of the cliff's height field (a site on the side of the
+    // scanned or generated block) would hang off the terrain the planner and the hops see.
+    const double centre_x = p.position.x() + (robot_radius + p.standoff) * p.normal.x();
+    if (!field.empty() && (centre_x < x_lo || centre_x > x_hi)) p.usable = false;
     sites_.push_back(p);
   }
 }

@@ -540,5 +540,33 @@ check "plan unknown planner exits 2" run 2 plan --planner prm
 check "plan stuck says where" run 3 plan --planner stance-search --goal-height 3 --wall-height 2
 check "plan stuck message" has "stuck at height" "$tmp/out"
 
+# The paper reproduced: bad options are exit 2 naming the option; --json summarises the report.
+check "reproduce help" run 0 reproduce --help
+check "reproduce help explains --quick" has "--quick" "$tmp/out"
+check "reproduce bad option exits 2" run 2 reproduce --quik
+check "reproduce bad option named" has "--quik" "$tmp/err"
+check "reproduce negative trials exits 2" run 2 reproduce --trials -5 --out "$tmp/rep"
+check "reproduce negative trials named" has "'--trials' must be in [1, 100000000]" "$tmp/err"
+check "reproduce bad threads exits 2" run 2 reproduce --threads -1 --out "$tmp/rep"
+check "reproduce bad threads named" has "'--threads' must be >= 0, got -1" "$tmp/err"
+check "reproduce out in a missing directory exits 2" run 2 reproduce --out "$tmp/no/such/dir"
+check "reproduce out in a missing directory named" has "--out" "$tmp/err"
+touch "$tmp/a-file"
+check "reproduce out is a file exits 2" run 2 reproduce --out "$tmp/a-file"
+check "reproduce out is a file named" has "is not a directory" "$tmp/err"
+check "reproduce --quick --json" run 0 reproduce --quick --out "$tmp/rep" --json
+check "reproduce json keys" python3 -c "
+import json, os
+d = json.load(open('$tmp/out'))
+assert set(['out_dir', 'index_html', 'figures', 'files', 'table', 'wall_time_s']) <= set(d), d.keys()
+ids = [f['id'] for f in d['figures']]
+assert ids == ['fig03', 'fig04', 'eq02', 'eq03', 'fig08', 'fig09', 'fig10', 'fig11', 'fig12', 'fig13', 'fig14', 'fig15', 'sec5'], ids
+assert all(set(['paper', 'ours', 'difference', 'why']) <= set(r) for r in d['table'])
+assert all(os.path.exists(os.path.join('$tmp/rep', f)) for f in d['files'])
+assert os.path.getsize(d['index_html']) > 100000
+"
+check "reproduce progress on stderr" has "[9/14] Fig. 12: Monte Carlo" "$tmp/err"
+check "reproduce leaves no temporary files" bash -c "! ls -a '$tmp/rep' | grep -q '\.tmp'"
+
 echo "cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -36,6 +36,9 @@ TEST(TerrainSites, ARobotRestsWhereItsSphereClearsTheRock) {
   for (std::size_t i = 0; i < sites.size(); i += 7) {
     const PlannerSite& p = sites.site(i);
     EXPECT_GE(p.standoff, 0.0);
+    if (p.standoff > 0.5 * r) {
+      EXPECT_FALSE(p.usable) << i;
+    }
     EXPECT_EQ(bare.site(i).standoff, 0.0);
     // Within 1 mm of resting against the rock (or at the 0.5 m cap, in a crack).
     const double d = clearance->distance(sites.robotCentre(i, r), nullptr);
