@@ -35,3 +35,13 @@ endif()
 add_executable(climb_cliff climb_cliff.cpp)
 target_link_libraries(climb_cliff PRIVATE cliffhop::planner nlohmann_json::nlohmann_json
   cliffhop::build_flags)
+
+# benchmarks/run's table on a few tiny real runs (benchmarks/test_table.sh): its sections, rows
+# and ratio columns, never its values. Uses the planner_arena test's logs when that has run.
+add_test(NAME benchmarks_table
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_table.sh ${CMAKE_CURRENT_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/table-test)
+set_tests_properties(benchmarks_table PROPERTIES TIMEOUT 120)
+if(OMPL_BENCHMARK_STATISTICS)
+  set_tests_properties(benchmarks_table PROPERTIES DEPENDS planner_arena)
+endif()

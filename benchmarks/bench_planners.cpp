@@ -3,7 +3,9 @@
 // the control. Writes one Benchmark .log per climb into --out (default build/planner-arena),
 // which ompl_benchmark_statistics (Debian's ompl-demos) turns into a Planner Arena database,
 // and prints one table: per climb and planner, the share of runs that reached the goal, the
-// median planning time, the median hops of the solution and the height it reached.
+// median planning time, the median hops of the solution, the height it reached and the median
+// cost of the solution under the problem's objective (propellant [kg]; logged per run as
+// "solution cost REAL").
 //
 //   bench_planners [--quick] [--out DIR] [--runs N] [--time S]
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <ompl/control/PathControl.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
 #include "cliffhop/planner/climb_problem.hpp"
@@ -94,8 +97,8 @@ int main(int argc, char** argv) {
                       3.0});
   }
 
-  std::printf("%-16s %-14s %7s %10s %6s %9s\n", "climb", "planner", "solved", "time [s]", "hops",
-              "height");
+  std::printf("%-16s %-14s %7s %10s %6s %9s %10s\n", "climb", "planner", "solved", "time [s]",
+              "hops", "height", "cost");
   for (const Climb& c : climbs) {
     std::string why;
     const auto start = planner::startStance(s, *c.sites, 0.35, why);
@@ -106,6 +109,21 @@ int main(int argc, char** argv) {
     auto problem = std::make_shared<const planner::ClimbProblem>(s, *c.sites, table, start, c.goal);
     planner::ompl_climb::ClimbSetup setup(problem);
     ot::Benchmark bench(setup.simpleSetup(), c.name);
+    // The cost of each solution under the problem's objective (the climb's propellant [kg] by
+    // default), which the Benchmark does not log for control planners: "solution cost REAL".
+    bench.setPostRunEvent(
+        [&setup](const ompl::base::PlannerPtr&, ot::Benchmark::RunProperties& run) {
+          const auto& pdef = setup.simpleSetup().getProblemDefinition();
+          if (!pdef->hasExactSolution()) return;
+          const auto path = pdef->getSolutionPath();
+          const auto& objective = pdef->getOptimizationObjective();
+          if (!path || !objective) return;
+          // PathControl::cost() is not implemented (it returns the identity): cost its states.
+          const auto* control = dynamic_cast<const ompl::control::PathControl*>(path.get());
+          const double cost = control != nullptr ? control->asGeometric().cost(objective).value()
+                                                 : path->cost(objective).value();
+          run["solution cost REAL"] = std::to_string(cost);
+        });
     for (const std::string& name : planner::ompl_climb::plannerNames()) {
       bench.addPlanner(setup.makePlanner(name));
     }
@@ -130,7 +148,7 @@ int main(int argc, char** argv) {
     const ot::Benchmark::CompleteExperiment& exp = bench.getRecordedExperimentData();
     for (const auto& p : exp.planners) {
       int solved = 0;
-      std::vector<double> time, hops;
+      std::vector<double> time, hops, cost;
       for (const auto& run : p.runs) {
         const auto ex = run.find("status ENUM");
         const bool exact = ex != run.end() &&
@@ -139,10 +157,12 @@ int main(int argc, char** argv) {
         if (auto t = run.find("time REAL"); t != run.end()) time.push_back(std::stod(t->second));
         if (auto h = run.find("solution segments INTEGER"); h != run.end() && exact)
           hops.push_back(std::stod(h->second));
+        if (auto k = run.find("solution cost REAL"); k != run.end() && exact)
+          cost.push_back(std::stod(k->second));
       }
-      std::printf("%-16s %-14s %6.0f%% %10.3f %6.0f %9s\n", c.name.c_str(), p.name.c_str(),
+      std::printf("%-16s %-14s %6.0f%% %10.3f %6.0f %9s %10.4g\n", c.name.c_str(), p.name.c_str(),
                   100.0 * solved / static_cast<double>(std::max<std::size_t>(p.runs.size(), 1)),
-                  median(time), median(hops), solved ? "goal" : "-");
+                  median(time), median(hops), solved ? "goal" : "-", median(cost));
     }
     std::cerr << "bench_planners: wrote " << log.string() << "\n";
   }

@@ -356,10 +356,19 @@ class Dopri5 {
   /// output to DopriOptions::event_time_tol. \p observer: NoObserver, a PointObserver or a
   /// StepObserver. Throws InputError on bad arguments; failures of the integration itself are
   /// reported in IntegrationResult::status.
+  ///
+  /// Never inlined into its caller, nor are initialStep() and locateEvents() (once per
+  /// integration, once per step with events) into it: GCC's inliner has budgets per function
+  /// and per translation unit (--param large-function-growth, inline-unit-growth), and a whole
+  /// integrator inlined into a caller that integrates twice spent them before the right-hand
+  /// side's calls in the step loop were reached (4 of its 6 calls a step stayed out of line on
+  /// the hop of bench_integrator). Kept apart, the step loop is what the budget is spent on.
   template <class Rhs, class Observer = NoObserver>
-  requires OdeRhs<Rhs, State> IntegrationResult<State> integrate(
-      Rhs&& rhs, double t0, const State& x0, double t_end,
-      std::span<const Event<State>> events = {}, Observer&& observer = Observer{}) {
+  requires OdeRhs<Rhs, State>
+  [[gnu::noinline]] IntegrationResult<State> integrate(Rhs&& rhs, double t0, const State& x0,
+                                                       double t_end,
+                                                       std::span<const Event<State>> events = {},
+                                                       Observer&& observer = Observer{}) {
     static_assert(detail::kNoObserver<Observer> || PointObserver<Observer, State> ||
                       StepObserver<Observer, State>,
                   "the observer must be callable as obs(double t, const State& x) or "
@@ -615,8 +624,8 @@ class Dopri5 {
   /// Hairer's HINIT for order 5: a step from the scales of x and f = \p k1 and an estimate of
   /// the second derivative by one explicit Euler step (one call of \p rhs).
   template <class Rhs>
-  double initialStep(Rhs& rhs, double t, double dir, const State& x, const State& k1,
-                     IntegrationResult<State>& res) {
+  [[gnu::noinline]] double initialStep(Rhs& rhs, double t, double dir, const State& x,
+                                       const State& k1, IntegrationResult<State>& res) {
     const DopriOptions& o = options_;
     const auto sk = o.abs_tol + o.rel_tol * x.cwiseAbs().array();
     const double dnf = (k1.array() / sk).square().sum();
@@ -638,9 +647,10 @@ class Dopri5 {
   /// a terminal one stopped the integration (res.t and res.x set to it). Builds dense_ if it
   /// needs it.
   template <class Rhs>
-  bool locateEvents(Rhs& rhs, std::span<const Event<State>> events, double t0, double t, double h,
-                    double t_new, const State& x, const State& x_new, const State& k1,
-                    const State& k7, IntegrationResult<State>& res, bool& dense_built) {
+  [[gnu::noinline]] bool locateEvents(Rhs& rhs, std::span<const Event<State>> events, double t0,
+                                      double t, double h, double t_new, const State& x,
+                                      const State& x_new, const State& k1, const State& k7,
+                                      IntegrationResult<State>& res, bool& dense_built) {
     const DopriOptions& o = options_;
     candidates_.clear();
     for (std::size_t i = 0; i < events.size(); ++i) {
