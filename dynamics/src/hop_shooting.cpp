@@ -61,26 +61,33 @@ class Shooting {
     const double T = req_.robot.thruster.thrust_max;
     Point s{0.0, req_.start_W, Eigen::Vector3d::Zero(), req_.takeoffMass(),
             Eigen::Vector3d::Zero()};
-    auto thrustAt = [&](double t) {
+    // The thrust of each phase: the burn's direction turns linearly in angle, the brake's is
+    // fixed, the coast has none.
+    enum class Phase { kBurn, kCoast, kBrake };
+    const Eigen::Vector3d brake =
+        n_ == kWithBrake ? Eigen::Vector3d(T * direction(z[7], z[8])) : Eigen::Vector3d::Zero();
+    auto thrustAt = [&](double t, Phase phase) -> Eigen::Vector3d {
+      if (phase == Phase::kCoast) return Eigen::Vector3d::Zero();
+      if (phase == Phase::kBrake) return brake;
       const double u = tb > 0.0 ? std::clamp(t / tb, 0.0, 1.0) : 0.0;
-      return Eigen::Vector3d(T * direction(z[2] + u * (z[3] - z[2]), z[4] + u * (z[5] - z[4])));
+      return T * direction(z[2] + u * (z[3] - z[2]), z[4] + u * (z[5] - z[4]));
     };
     struct D {
       Eigen::Vector3d dp, dv;
       double dm;
     };
-    auto deriv = [&](double t, const Point& x, bool burning) {
+    auto deriv = [&](double t, const Point& x, Phase phase) {
       D d;
       d.dp = x.v;
       d.dv = req_.gravity.acceleration(x.p);
       d.dm = 0.0;
-      if (burning) {
-        d.dv += thrustAt(t) / x.m;
+      if (phase != Phase::kCoast) {
+        d.dv += thrustAt(t, phase) / x.m;
         d.dm = -mdot_;
       }
       return d;
     };
-    auto rk4 = [&](Point& x, double h, bool burning) {
+    auto rk4 = [&](Point& x, double h, Phase phase) {
       auto add = [](const Point& a, const D& d, double k) {
         Point r = a;
         r.p += k * d.dp;
@@ -89,29 +96,28 @@ class Shooting {
         r.t += k;
         return r;
       };
-      const D k1 = deriv(x.t, x, burning);
-      const D k2 = deriv(x.t + 0.5 * h, add(x, k1, 0.5 * h), burning);
-      const D k3 = deriv(x.t + 0.5 * h, add(x, k2, 0.5 * h), burning);
-      const D k4 = deriv(x.t + h, add(x, k3, h), burning);
+      const D k1 = deriv(x.t, x, phase);
+      const D k2 = deriv(x.t + 0.5 * h, add(x, k1, 0.5 * h), phase);
+      const D k3 = deriv(x.t + 0.5 * h, add(x, k2, 0.5 * h), phase);
+      const D k4 = deriv(x.t + h, add(x, k3, h), phase);
       x.p += h / 6.0 * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
       x.v += h / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
       x.m += h / 6.0 * (k1.dm + 2.0 * k2.dm + 2.0 * k3.dm + k4.dm);
       x.t += h;
     };
-    auto emit = [&](const Point& x, bool burning) {
+    auto emit = [&](const Point& x, Phase phase) {
       if (!out) return;
       Point r = x;
-      r.thrust = burning ? thrustAt(x.t) : Eigen::Vector3d::Zero();
+      r.thrust = thrustAt(x.t, phase);
       out->push_back(r);
     };
-    emit(s, true);
+    emit(s, Phase::kBurn);
     for (int k = 0; k < opt_.burn_steps; ++k) {
-      rk4(s, tb / opt_.burn_steps, true);
-      emit(s, true);
+      rk4(s, tb / opt_.burn_steps, Phase::kBurn);
+      emit(s, Phase::kBurn);
     }
     const Point burnout = s;
-    emit(s, false);
-    const double tk = n_ == kWithBrake ? z[6] * tau_ : 0.0;
+    emit(s, Phase::kCoast);  // a step in thrust: the same instant twice
     for (int k = 0; k < opt_.coast_steps; ++k) {
       if (req_.gravity.isUniform()) {
         // Exact in uniform gravity.
@@ -121,48 +127,17 @@ class Shooting {
         s.v = burnout.v + gv * t;
         s.t = burnout.t + t;
       } else {
-        rk4(s, tc / opt_.coast_steps, false);
+        rk4(s, tc / opt_.coast_steps, Phase::kCoast);
       }
-      emit(s, false);
+      emit(s, Phase::kCoast);
     }
     if (n_ == kWithBrake) {
       // The braking burn: full thrust in one direction, the last tk of the flight.
-      const Eigen::Vector3d brake = T * direction(z[7], z[8]);
-      auto deriv_k = [&](const Point& x) {
-        D d;
-        d.dp = x.v;
-        d.dv = req_.gravity.acceleration(x.p) + brake / x.m;
-        d.dm = -mdot_;
-        return d;
-      };
-      auto add = [](const Point& a, const D& d, double k) {
-        Point r = a;
-        r.p += k * d.dp;
-        r.v += k * d.dv;
-        r.m += k * d.dm;
-        r.t += k;
-        return r;
-      };
-      const double h = tk / opt_.burn_steps;
-      if (out) {  // a step in thrust: the same instant twice
-        Point r = s;
-        r.thrust = brake;
-        out->push_back(r);
-      }
+      const double h = z[6] * tau_ / opt_.burn_steps;
+      emit(s, Phase::kBrake);
       for (int k = 0; k < opt_.burn_steps; ++k) {
-        const D k1 = deriv_k(s);
-        const D k2 = deriv_k(add(s, k1, 0.5 * h));
-        const D k3 = deriv_k(add(s, k2, 0.5 * h));
-        const D k4 = deriv_k(add(s, k3, h));
-        s.p += h / 6.0 * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
-        s.v += h / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
-        s.m += h / 6.0 * (k1.dm + 2.0 * k2.dm + 2.0 * k3.dm + k4.dm);
-        s.t += h;
-        if (out) {
-          Point r = s;
-          r.thrust = brake;
-          out->push_back(r);
-        }
+        rk4(s, h, Phase::kBrake);
+        emit(s, Phase::kBrake);
       }
     }
     return s;
