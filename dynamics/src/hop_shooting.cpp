@@ -64,11 +64,9 @@ class Shooting {
     // The thrust of each phase: the burn's direction turns linearly in angle, the brake's is
     // fixed, the coast has none.
     enum class Phase { kBurn, kCoast, kBrake };
-    const Eigen::Vector3d brake =
-        n_ == kWithBrake ? Eigen::Vector3d(T * direction(z[7], z[8])) : Eigen::Vector3d::Zero();
     auto thrustAt = [&](double t, Phase phase) -> Eigen::Vector3d {
       if (phase == Phase::kCoast) return Eigen::Vector3d::Zero();
-      if (phase == Phase::kBrake) return brake;
+      if (phase == Phase::kBrake) return T * direction(z[7], z[8]);
       const double u = tb > 0.0 ? std::clamp(t / tb, 0.0, 1.0) : 0.0;
       return T * direction(z[2] + u * (z[3] - z[2]), z[4] + u * (z[5] - z[4]));
     };
