@@ -20,6 +20,7 @@
 #include "cliffhop/planner/montecarlo.hpp"
 #include "cliffhop/planner/tether_load_model.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace cliffhop::app {
 
@@ -102,39 +103,6 @@ nlohmann::ordered_json capacityJson(const planner::CapacityDistribution& d) {
   j["description"] = d.describe();
   return j;
 }
-
-/// Progress on stderr: redrawn in place on a terminal (after 0.3 s), a line every 10 % in a
-/// log once the run has taken more than a second; nothing for short runs.
-class Progress {
- public:
-  Progress() : tty_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
-  ~Progress() {
-    if (drawn_) std::cerr << '\n';
-  }
-  Progress(const Progress&) = delete;
-  Progress& operator=(const Progress&) = delete;
-
-  void operator()(double fraction) {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int percent = static_cast<int>(fraction * 100.0);
-    if (tty_) {
-      if (elapsed < 0.3 && !drawn_) return;
-      std::cerr << "\rmontecarlo: " << percent << " % (" << formatNumber(elapsed, 2) << " s)"
-                << std::flush;
-      drawn_ = true;
-    } else if (elapsed >= 1.0 && percent / 10 > last_decile_) {
-      last_decile_ = percent / 10;
-      std::cerr << "montecarlo: " << percent << " % (" << formatNumber(elapsed, 2) << " s)\n";
-    }
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  bool tty_;
-  Clock::time_point start_;
-  bool drawn_{false};
-  int last_decile_{0};
-};
 
 }  // namespace
 
@@ -240,7 +208,7 @@ Runner addMonteCarloCommand(CLI::App& app) {
                   ? planner::makeTetherLoadModel(opts->model, scenario, tether_options)
                   : planner::makeLoadModel(opts->model, scenario);
       mc.validate();
-      Progress progress;
+      Progress progress("montecarlo");
       result = planner::runMonteCarlo(mc, *model, [&](double f) { progress(f); });
     } catch (const InputError& e) {
       // Name the command-line option, not the library's field.

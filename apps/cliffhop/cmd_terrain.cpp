@@ -18,46 +18,13 @@
 #include "cliffhop/terrain/site_file.hpp"
 #include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace cliffhop::app {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// Progress on stderr: redrawn in place on a terminal (after 0.3 s), a line every 10 % in a
-/// log once the run has taken more than a second; nothing for short runs.
-class TerrainProgress {
- public:
-  explicit TerrainProgress(std::string label)
-      : label_(std::move(label)), tty_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
-  ~TerrainProgress() {
-    if (drawn_) std::cerr << '\n';
-  }
-  TerrainProgress(const TerrainProgress&) = delete;
-  TerrainProgress& operator=(const TerrainProgress&) = delete;
-
-  void operator()(double fraction) {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const int percent = static_cast<int>(fraction * 100.0);
-    if (tty_) {
-      if (elapsed < 0.3 && !drawn_) return;
-      std::cerr << '\r' << label_ << ": " << percent << " % (" << formatNumber(elapsed, 2) << " s)"
-                << std::flush;
-      drawn_ = true;
-    } else if (elapsed >= 1.0 && percent / 10 > last_decile_) {
-      last_decile_ = percent / 10;
-      std::cerr << label_ << ": " << percent << " % (" << formatNumber(elapsed, 2) << " s)\n";
-    }
-  }
-
- private:
-  std::string label_;
-  bool tty_;
-  Clock::time_point start_;
-  bool drawn_{false};
-  int last_decile_{0};
-};
 
 /// The library's key of a bad value as the option that set it.
 InputError asOption(const InputError& e, const std::map<std::string, std::string>& options) {
@@ -258,7 +225,7 @@ Runner addTerrainCommand(CLI::App& app) {
       terrain::Terrain t;
       try {
         opts->cliff.validate();
-        TerrainProgress progress("terrain generate");
+        Progress progress("terrain generate");
         t = terrain::generateCliff(opts->cliff, scenario.microspines,
                                    [&](double f) { progress(f); });
       } catch (const InputError& e) {
@@ -276,7 +243,7 @@ Runner addTerrainCommand(CLI::App& app) {
       terrain::Terrain t;
       try {
         opts->import.validate();
-        TerrainProgress progress("terrain import");
+        Progress progress("terrain import");
         t = terrain::importPointCloud(opts->cloud, opts->import, scenario.microspines,
                                       [&](double f) { progress(f); });
       } catch (const InputError& e) {

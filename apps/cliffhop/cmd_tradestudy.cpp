@@ -20,6 +20,7 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/trade_study.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace cliffhop::app {
 namespace {
@@ -111,36 +112,6 @@ class FieldOptions {
   CLI::App& sub_;
   std::map<std::string, std::string>& given_;
   std::map<std::string, bool>& flags_;
-};
-
-/// Progress on stderr: redrawn in place on a terminal, a line per step in a log once the run
-/// has taken more than a second; nothing for short runs.
-class Progress {
- public:
-  Progress() : tty_(isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
-  ~Progress() {
-    if (drawn_) std::cerr << '\n';
-  }
-  Progress(const Progress&) = delete;
-  Progress& operator=(const Progress&) = delete;
-
-  void operator()(const std::string& what) {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (elapsed < (tty_ ? 0.3 : 1.0)) return;
-    const std::string line = "tradestudy: " + what + " (" + formatNumber(elapsed, 2) + " s)";
-    if (tty_) {
-      std::cerr << '\r' << line << "      " << std::flush;
-      drawn_ = true;
-    } else {
-      std::cerr << line << '\n';
-    }
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  bool tty_;
-  Clock::time_point start_;
-  bool drawn_{false};
 };
 
 std::string fmt(double x, int digits = 4) {
@@ -359,19 +330,19 @@ Runner addTradeStudyCommand(CLI::App& app) {
     opts.seed = o->seed;
     opts.threads = o->threads;
 
-    Progress progress;
+    Progress progress("tradestudy");
     // The formula fitness.
     std::vector<planner::FormulaStudy> formula;
     for (int n : hop) {
-      progress("formula, " + std::to_string(n) + " at once");
+      progress.step("formula, " + std::to_string(n) + " at once");
       formula.push_back(planner::runFormulaStudy(scenario, opts, robots, n));
     }
     std::vector<planner::SensitivityRow> sens;
     std::optional<planner::PaperCheck> paper;
     if (!o->no_sensitivity) {
-      progress("how the formula optimum moves");
+      progress.step("how the formula optimum moves");
       sens = planner::formulaSensitivity(scenario, opts, robots, hop);
-      progress("the paper check");
+      progress.step("the paper check");
       paper = planner::paperCheck(scenario, opts);
     }
     // The measured fitness.
@@ -383,13 +354,13 @@ Runner addTradeStudyCommand(CLI::App& app) {
       int base = 0;
       for (int n : hop) {
         climbs.push_back(planner::measureClimbs(scenario, opts, robots, n, [&](int done, int) {
-          progress(
+          progress.step(
               std::string(opts.climb == planner::ClimbSource::kPlan ? "planning" : "budgeting") +
               " " + std::to_string(base + done) + " of " + std::to_string(total) + " climbs");
         }));
         base += static_cast<int>(robots.size());
       }
-      progress("Monte Carlo of P(fall)");
+      progress.step("Monte Carlo of P(fall)");
       const int max_failing = *std::max_element(hop.begin(), hop.end());
       const int spines[] = {opts.engaged_spines};
       const planner::FallTable falls =
@@ -398,7 +369,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
         measured.push_back(planner::scoreMeasured(opts, climbs[k], hop[k], falls));
       }
       if (!o->no_sensitivity) {
-        progress("how the measured optimum moves");
+        progress.step("how the measured optimum moves");
         msens = planner::measuredSensitivity(scenario, opts, robots, hop, climbs);
       }
     }
