@@ -5,25 +5,14 @@
 //
 // --section scrolls to a figure's section (fig09, fig12, ..., table-section) first. Fails
 // (exit 1) if the page reports an error, a chart drew nothing or the picture is blank.
-import { openPage, pngStats, fail, TestFailure } from "./lib/browser.mjs";
+import { openPage, pngStats, fail, parsePageArgs, TestFailure } from "./lib/browser.mjs";
 
 function parse(argv) {
-  const o = { size: [1280, 1000], section: null };
-  const pos = [];
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    const next = () => {
-      if (i + 1 >= argv.length) fail(`${a} needs a value`);
-      return argv[++i];
-    };
-    if (a === "--section") o.section = next();
-    else if (a === "--size") o.size = next().split("x").map(Number);
-    else if (a.startsWith("--")) fail(`unknown option ${a}`);
-    else pos.push(a);
-  }
-  if (pos.length !== 2) fail("usage: report_screenshot.mjs PAGE.html OUT.png [options]");
-  [o.page, o.out] = pos;
-  return o;
+  return parsePageArgs(argv, "report_screenshot.mjs PAGE.html OUT.png [options]",
+    { size: [1280, 1000], section: null }, {
+      "--section": (v, o) => { o.section = v; },
+      "--size": (v, o) => { o.size = v.split("x").map(Number); },
+    });
 }
 
 async function main() {

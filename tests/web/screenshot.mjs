@@ -7,28 +7,17 @@
 // --time picks the instant [s] (default: --fraction 0.5 of the climb), --follow the camera
 // (robot N is 1-based), --orbit turns the camera about what it follows. Fails (exit 1) if the
 // page reports an error or renders nothing but background.
-import { openPage, pngStats, fail, TestFailure } from "./lib/browser.mjs";
+import { openPage, pngStats, fail, parsePageArgs, TestFailure } from "./lib/browser.mjs";
 
 function parse(argv) {
-  const o = { follow: "formation", size: [1280, 800], fraction: 0.5 };
-  const pos = [];
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    const next = () => {
-      if (i + 1 >= argv.length) fail(`${a} needs a value`);
-      return argv[++i];
-    };
-    if (a === "--time") o.time = Number(next());
-    else if (a === "--fraction") o.fraction = Number(next());
-    else if (a === "--follow") o.follow = next();
-    else if (a === "--size") o.size = next().split("x").map(Number);
-    else if (a === "--orbit") o.orbit = next().split(",").map(Number);
-    else if (a.startsWith("--")) fail(`unknown option ${a}`);
-    else pos.push(a);
-  }
-  if (pos.length !== 2) fail("usage: screenshot.mjs PAGE.html OUT.png [options]");
-  [o.page, o.out] = pos;
-  return o;
+  return parsePageArgs(argv, "screenshot.mjs PAGE.html OUT.png [options]",
+    { follow: "formation", size: [1280, 800], fraction: 0.5 }, {
+      "--time": (v, o) => { o.time = Number(v); },
+      "--fraction": (v, o) => { o.fraction = Number(v); },
+      "--follow": (v, o) => { o.follow = v; },
+      "--size": (v, o) => { o.size = v.split("x").map(Number); },
+      "--orbit": (v, o) => { o.orbit = v.split(",").map(Number); },
+    });
 }
 
 async function main() {

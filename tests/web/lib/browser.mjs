@@ -27,6 +27,27 @@ function playwright() {
   return createRequire(join(resolve(modules), "noop.js"))("playwright-core");
 }
 
+// The command line of a page tool: two positional arguments (the page and the PNG, as o.page
+// and o.out) and options, each "--name value" handled by options["--name"](value, o).
+export function parsePageArgs(argv, usage, defaults, options) {
+  const o = { ...defaults };
+  const pos = [];
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    if (Object.hasOwn(options, a)) {
+      if (i + 1 >= argv.length) fail(`${a} needs a value`);
+      options[a](argv[++i], o);
+    } else if (a.startsWith("--")) {
+      fail(`unknown option ${a}`);
+    } else {
+      pos.push(a);
+    }
+  }
+  if (pos.length !== 2) fail(`usage: ${usage}`);
+  [o.page, o.out] = pos;
+  return o;
+}
+
 export function chromiumPath() {
   const exe = process.env.CLIFFHOP_CHROMIUM || "/usr/bin/chromium";
   if (!existsSync(exe)) {
