@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
           const auto path = pdef->getSolutionPath();
           const auto& objective = pdef->getOptimizationObjective();
           if (!path || !objective) return;
-          // PathControl::cost() is not implemented (it returns the identity): cost its states.
+          // OMPL 1.5's PathControl::cost() gives the objective's identity cost whatever the path;
+          // the geometric view of the same states sums the motion costs (the hops' propellant).
           const auto* control = dynamic_cast<const ompl::control::PathControl*>(path.get());
           const double cost = control != nullptr ? control->asGeometric().cost(objective).value()
                                                  : path->cost(objective).value();
