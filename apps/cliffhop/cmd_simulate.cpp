@@ -72,6 +72,7 @@ Runner addSimulateCommand(CLI::App& app) {
     std::string csv;
     std::string html;
     bool json{false};
+    bool open_loop{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -91,11 +92,15 @@ Runner addSimulateCommand(CLI::App& app) {
                   "write a replay of the climb: one self-contained web page (three.js) with the "
                   "cliff, the robots, the tethers and the hop arcs over time; play, pause, scrub, "
                   "follow a robot");
+  sub->add_flag("--open-loop", o->open_loop,
+                "fly each hop's thrust profile as planned from wherever the robot gripped, "
+                "without the landing guidance that corrects it by feedback (misses then add up)");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {
     const planner::Plan plan = planner::loadPlan(o->plan_file);
     planner::SimulationOptions so;
+    so.guided = !o->open_loop;
     for (const std::string& spec : o->fail_grip) {
       so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
     }
@@ -146,8 +151,10 @@ Runner addSimulateCommand(CLI::App& app) {
       j["propellant_planned_kg"] = sim.propellant_planned;
       j["extra_propellant_kg"] = sim.extra_propellant;
       j["extra_time_s"] = sim.extra_time;
+      j["guided"] = so.guided;
       j["landing_error_m"] = sim.landing_error_worst;
       j["landing_error_mean_m"] = sim.landing_error_mean;
+      j["landing_errors_m"] = sim.landing_errors;
       j["max_site_offset_m"] = sim.max_site_offset;
       j["grip_capacity_n"] = sim.grip_capacity;
       j["peak_anchor_load_n"] = sim.peak_anchor_load;
@@ -190,8 +197,9 @@ Runner addSimulateCommand(CLI::App& app) {
                 << formatNumber(sim.planned_height, 5) << "), time " << formatNumber(sim.time, 5)
                 << " s (planned " << formatNumber(sim.planned_time, 5) << "), "
                 << sim.hops_simulated << " hops + " << sim.recovery_hops << " recoveries\n";
-      std::cout << "  landing error worst " << formatNumber(sim.landing_error_worst * 1000.0, 4)
-                << " mm, mean " << formatNumber(sim.landing_error_mean * 1000.0, 4) << " mm\n";
+      std::cout << "  landing error (" << (so.guided ? "guided to each site" : "open-loop")
+                << ") worst " << formatNumber(sim.landing_error_worst * 1000.0, 4) << " mm, mean "
+                << formatNumber(sim.landing_error_mean * 1000.0, 4) << " mm\n";
       std::cout << "  peak anchor load " << formatNumber(sim.peak_anchor_load, 4) << " N of "
                 << formatNumber(sim.grip_capacity, 4) << " N, min margin "
                 << formatNumber(sim.min_anchor_margin, 4) << "; tethers: max extension "

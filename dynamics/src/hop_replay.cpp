@@ -18,13 +18,20 @@ HopReplay replayHop(const HopSolution& solution, const HopRequest& request,
   using Vec = RobotState::Vector;
 
   RobotState s0;
-  s0.p_W = request.start_W;
+  s0.p_W = options.start_W.value_or(request.start_W);
   s0.mass = request.takeoffMass();
   std::vector<ThrustNode> profile;
   profile.reserve(solution.nodes.size());
   for (const HopNode& n : solution.nodes) profile.push_back({n.t, n.thrust_W});
-  const ThrustFollower follower(std::move(profile), options.mode);
-  s0.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), follower.initialAxis());
+  ThrustFollower follower(std::move(profile), options.mode);
+  Eigen::Vector3d axis0 = follower.initialAxis();
+  if (options.guided) {
+    follower.guide(LandingGuidance(model, follower.nodes(), request.start_W, s0.mass,
+                                   request.target_W, options.guidance));
+    const RobotCommand c0 = follower.command(0, 0.0, s0);
+    if (c0.thrust > 0.0) axis0 = c0.axis_W;
+  }
+  s0.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis0);
 
   Vec x = s0.pack();
   double next_sample = 0.0;

@@ -1,6 +1,7 @@
 #include "cliffhop/dynamics/thrust_follower.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cliffhop::dynamics {
 
@@ -26,21 +27,29 @@ ThrustFollower::ThrustFollower(std::vector<ThrustNode> nodes, AttitudeMode mode)
     if (T.norm() > kOff) next = T.normalized();
     upcoming[k] = next;
   }
-  // The axis held through zero thrust, interval by interval: that of the last burn, or the
-  // next burn's during a coast before one.
+  // The axis through zero thrust, interval by interval: that of the last burn; in a coast
+  // between two burns, a turn from the last burn's direction to the next one's, from rest to
+  // rest over the whole coast.
   Eigen::Vector3d last = axis0_;
-  for (std::size_t k = 0; k < intervals(); ++k) {
-    const ThrustNode& na = nodes_[k];
-    const ThrustNode& nb = nodes_[k + 1];
-    if (nb.t <= na.t) {  // an empty interval changes nothing
-      hold_axis_.push_back(last);
+  std::size_t k = 0;
+  while (k < intervals()) {
+    const bool off = nodes_[k].thrust_W.norm() <= kOff && nodes_[k + 1].thrust_W.norm() <= kOff;
+    if (!off) {
+      hold_.push_back({last, last, 0.0, 0.0});
+      if (nodes_[k + 1].thrust_W.norm() > kOff) last = nodes_[k + 1].thrust_W.normalized();
+      ++k;
       continue;
     }
-    if (na.thrust_W.norm() <= kOff && nb.thrust_W.norm() <= kOff && upcoming[k + 1].norm() > 0.0) {
-      last = upcoming[k + 1];
+    std::size_t e = k;  // the coast is intervals k..e-1
+    while (e < intervals() && nodes_[e].thrust_W.norm() <= kOff &&
+           nodes_[e + 1].thrust_W.norm() <= kOff) {
+      ++e;
     }
-    hold_axis_.push_back(last);
-    if (nb.thrust_W.norm() > kOff) last = nb.thrust_W.normalized();
+    const bool between = k > 0 && e < intervals() && upcoming[e].norm() > 0.0;
+    const Eigen::Vector3d to = between ? upcoming[e] : last;
+    for (std::size_t j = k; j < e; ++j) hold_.push_back({last, to, nodes_[k].t, nodes_[e].t});
+    last = to;
+    k = e;
   }
 }
 
@@ -69,9 +78,29 @@ RobotCommand ThrustFollower::command(std::size_t k, double t, const RobotState& 
     c.axis_W = axis0_;
     return c;
   }
-  const Eigen::Vector3d T = thrust(k, t);
+  Eigen::Vector3d T = thrust(k, t);
+  if (guidance_ && T.norm() > kOff) T = guidance_->thrust(t, T, s);
   c.thrust = T.norm();
-  c.axis_W = c.thrust > kOff ? Eigen::Vector3d(T / c.thrust) : hold_axis_[k];
+  if (c.thrust > kOff) {
+    c.axis_W = T / c.thrust;
+  } else {
+    const Hold& h = hold_[k];
+    const double span = h.t1 - h.t0;
+    const Eigen::Vector3d n = h.from.cross(h.to);
+    if (span > 0.0 && n.norm() > 1e-12) {
+      // A smoothstep w(u) = 3u^2 - 2u^3 of the angle about n: the body starts and ends at rest.
+      const double u = std::clamp((t - h.t0) / span, 0.0, 1.0);
+      const double w = u * u * (3.0 - 2.0 * u), w_dot = 6.0 * u * (1.0 - u) / span;
+      const double angle = std::atan2(n.norm(), h.from.dot(h.to));
+      const Eigen::Vector3d axis = n.normalized();
+      c.axis_W = std::cos(w * angle) * h.from + std::sin(w * angle) * axis.cross(h.from);
+      c.rate_B = s.q_WB.conjugate() * (angle * w_dot * axis);
+    } else {
+      c.axis_W = h.to;
+    }
+    if (guidance_) c.thrust = guidance_->coastThrust(t, s.q_WB * Eigen::Vector3d::UnitZ(), s);
+    return c;
+  }
   const double dt = 1e-4 * (nodes_[k + 1].t - nodes_[k].t);
   if (dt > 0.0) {
     const Eigen::Vector3d T1 = thrust(k, t + dt), T0 = thrust(k, t - dt);

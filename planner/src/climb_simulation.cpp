@@ -43,7 +43,7 @@ struct Robot {
   double t0{0.0};           // take-off [s]
   double t_end{0.0};        // touchdown [s]
   Eigen::Vector3d takeoff{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d delta{Eigen::Vector3d::Zero()};   // the planned hop's displacement
+  Eigen::Vector3d aim{Eigen::Vector3d::Zero()};     // where this flight should land
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // the planned site's centre
   Eigen::Vector3d hold_axis{Eigen::Vector3d::UnitZ()};
   int hops{0};            // hops of this robot begun (plan order)
@@ -173,8 +173,9 @@ class Climb {
     for (const Robot& b : robots_) n += b.mode == Mode::kAnchored ? 1 : 0;
     return n;
   }
+  // Robot r takes off at t0 on \p profile, solved from \p solved_from to \p site.
   void takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, double t0,
-               const Eigen::Vector3d& target, bool recovery);
+               const Eigen::Vector3d& solved_from, const Eigen::Vector3d& site, bool recovery);
   void touchdown(std::size_t r, double t);
   bool fly(const std::vector<std::size_t>& group);
   bool hangAndRecover(double& delay);
@@ -433,7 +434,8 @@ Outcome Climb::advance(double t_end, bool hang) {
 }
 
 void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, double t0,
-                    const Eigen::Vector3d& target, bool recovery) {
+                    const Eigen::Vector3d& solved_from, const Eigen::Vector3d& site,
+                    bool recovery) {
   cache_valid_ = false;
   Robot& b = robots_[r];
   b.mode = Mode::kFlying;
@@ -441,23 +443,37 @@ void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, do
   b.t0 = t0;
   b.t_end = t0 + b.follower->duration();
   b.takeoff = b.s.p_W;
-  b.delta = target - b.s.p_W;
-  b.target = target;
+  b.target = site;
   b.recovery = recovery;
   b.s.v_W.setZero();
   b.s.w_B.setZero();
+  if (o_.guided) {
+    // Closed-loop to the site itself, the profile's nominal trajectory starting where it was
+    // solved from: a grip off the planned site is corrected on the way.
+    b.follower->guide(dynamics::LandingGuidance(model_, b.follower->nodes(), solved_from, b.s.mass,
+                                                site, o_.guidance));
+    b.aim = site;
+  } else {
+    // Open-loop: the planned displacement from where the robot actually grips.
+    b.aim = b.s.p_W + (site - solved_from);
+  }
   // It turns to the first burn's direction while still gripping.
-  b.s.q_WB =
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.follower->initialAxis());
+  Eigen::Vector3d axis = b.follower->initialAxis();
+  if (b.follower->intervals() > 0) {
+    const dynamics::RobotCommand c0 = b.follower->command(0, 0.0, b.s);
+    if (c0.thrust > 0.0) axis = c0.axis_W;
+  }
+  b.s.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);
 }
 
 void Climb::touchdown(std::size_t r, double t) {
   cache_valid_ = false;
   Robot& b = robots_[r];
-  const double err = (b.s.p_W - (b.takeoff + b.delta)).norm();
+  const double err = (b.s.p_W - b.aim).norm();
   out_.landing_error_worst = std::max(out_.landing_error_worst, err);
   landing_sum_ += err;
   ++landings_;
+  if (!b.recovery) out_.landing_errors.push_back(err);
   if (b.fail_next) {
     b.fail_next = false;
     b.mode = Mode::kFalling;
@@ -565,7 +581,7 @@ bool Climb::hangAndRecover(double& delay) {
       std::vector<dynamics::ThrustNode> trial;
       for (const auto& n : hop.nodes) trial.push_back({n.t, n.thrust_W});
       const Snapshot saved = snapshot();
-      takeOff(r, trial, t_, site, true);
+      takeOff(r, trial, t_, b.s.p_W, site, true);
       const bool flew = fly({r});
       const Eigen::Vector3d miss = robots_[r].s.p_W - site;
       restore(saved);
@@ -582,7 +598,7 @@ bool Climb::hangAndRecover(double& delay) {
     }
     const double m0 = b.s.mass;
     const double t_hop = t_;
-    takeOff(r, std::move(profile), t_, site, true);
+    takeOff(r, std::move(profile), t_, b.s.p_W, site, true);
     ++out_.recovery_hops;
     if (!fly({r})) return false;
     for (auto& ev : out_.failed_grips) {
@@ -623,15 +639,11 @@ ClimbSimulation Climb::run() {
       }
       std::vector<dynamics::ThrustNode> profile;
       for (const ThrustPoint& p : h.thrust) profile.push_back({p.t, p.thrust_W});
-      // The planned displacement from where the robot actually grips.
-      const Eigen::Vector3d target = b.s.p_W + (h.to_W - h.from_W);
       if (advance(start + delay, false) == Outcome::kFell) {
         ok = false;
         break;
       }
-      takeOff(r, std::move(profile), start + delay, target, false);
-      b.target = h.to_W;
-      b.delta = h.to_W - h.from_W;
+      takeOff(r, std::move(profile), start + delay, h.from_W, h.to_W, false);
       b.site = h.to_site;
       group.push_back(r);
       ++k;

@@ -375,8 +375,18 @@ for k in ("succeeded", "height_m", "time_s", "propellant_used_kg", "peak_anchor_
     assert k in d, k
 assert d["succeeded"] and d["hops_simulated"] == 8 and d["failed_grips"] == [], d
 assert abs(d["height_m"] - d["planned_height_m"]) < 0.15, d
+# Guided to each site: the corrections cost a few per cent of propellant either way.
+assert d["guided"] and len(d["landing_errors_m"]) == 8, d
+assert all(abs(u - p) < 0.05 * p for u, p in zip(d["propellant_used_kg"], d["propellant_planned_kg"])), d
+assert d["min_anchor_margin"] > 1 and d["landing_error_m"] < 0.03, d
+PY
+check "simulate open-loop" run 0 simulate "$tmp/sim-plan.json" --open-loop --json
+check "simulate open-loop burns the plan's propellant" python3 - "$tmp/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["succeeded"] and not d["guided"], d
 assert all(abs(u - p) < 1e-6 * p for u, p in zip(d["propellant_used_kg"], d["propellant_planned_kg"])), d
-assert d["min_anchor_margin"] > 1 and d["landing_error_m"] < 0.15, d
+assert d["landing_error_m"] > 0.05, d
 PY
 check "simulate csv header" has "t_s,r1_x_m,r1_y_m,r1_z_m" "$tmp/sim.csv"
 check "simulate csv centre" has "centre_z_m" "$tmp/sim.csv"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace cliffhop::dynamics {
 namespace {
 
@@ -41,9 +43,16 @@ TEST(ThrustFollower, CommandsMagnitudeDirectionAndRate) {
 TEST(ThrustFollower, CoastsTurnToTheNextBurn) {
   const ThrustFollower f = burnCoastBrake();
   const RobotState s;
-  const RobotCommand c = f.command(2, 1.5, s);  // the coast before the braking burn
+  // The coast before the braking burn turns the axis from the burn's last direction (+x) to
+  // the brake's (-z), from rest to rest: a smoothstep of the angle over the coast, [1, 2] s.
+  EXPECT_TRUE(f.command(2, 1.0, s).axis_W.isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(f.command(2, 1.0, s).rate_B.norm(), 0.0, 1e-12);
+  const RobotCommand c = f.command(2, 1.5, s);
   EXPECT_DOUBLE_EQ(c.thrust, 0.0);
-  EXPECT_TRUE(c.axis_W.isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(c.axis_W.isApprox(Eigen::Vector3d(1, 0, -1).normalized()));
+  // Halfway the rate peaks: angle 1.5 / T = (pi / 2) 1.5 / 1 s, about +y (x turning to -z).
+  EXPECT_TRUE(c.rate_B.isApprox(Eigen::Vector3d(0, 0.75 * M_PI, 0), 1e-12));
+  EXPECT_TRUE(f.command(2, 2.0, s).axis_W.isApprox(-Eigen::Vector3d::UnitZ()));
   // Without a later burn a coast holds the last burn's direction.
   const ThrustFollower g(
       {{0.0, {0, 0, 16}}, {1.0, {0, 0, 16}}, {1.0, {0, 0, 0}}, {2.0, {0, 0, 0}}});

@@ -46,9 +46,42 @@ const ClimbSimulation& plainRun() {
   return sim;
 }
 
-TEST(ClimbSimulation, ThePlanClimbsAsPlanned) {
+const ClimbSimulation& openLoopRun() {
+  static const ClimbSimulation sim = [] {
+    SimulationOptions o;
+    o.guided = false;
+    return simulateClimb(shortPlan(), o);
+  }();
+  return sim;
+}
+
+TEST(ClimbSimulation, GuidedHopsLandOnTheirSites) {
   const Plan& plan = shortPlan();
   const ClimbSimulation& sim = plainRun();
+  const ClimbSimulation& open = openLoopRun();
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  EXPECT_EQ(sim.hops_simulated, plan.hops.size());
+  ASSERT_EQ(sim.landing_errors.size(), plan.hops.size());
+  // Flown open-loop, a top robot whose tether goes taut in its hop lands 4-10 cm short, and
+  // its next hop starts there; guided, each hop aims at its site and corrects the pull as it
+  // comes (not in the last 0.1 s), so that no grip is more than 2.4 cm off its site.
+  EXPECT_GT(open.landing_error_worst, 0.05);
+  EXPECT_GT(open.max_site_offset, 0.05);
+  EXPECT_LT(sim.landing_error_worst, 0.03);
+  EXPECT_LT(sim.max_site_offset, 0.3 * open.max_site_offset);
+  EXPECT_NEAR(sim.height, plan.totals.height_climbed, 0.03);
+  EXPECT_NEAR(sim.time, plan.totals.time, 1e-9);
+  // That costs propellant beyond the plan's, a few per cent, and never much less than it.
+  for (std::size_t r = 0; r < 4; ++r) {
+    EXPECT_NEAR(sim.propellant_used[r], plan.totals.propellant_used[r],
+                0.05 * plan.totals.propellant_used[r])
+        << "robot " << r + 1;
+  }
+}
+
+TEST(ClimbSimulation, ThePlanClimbsAsPlanned) {
+  const Plan& plan = shortPlan();
+  const ClimbSimulation& sim = openLoopRun();
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_EQ(sim.hops_simulated, plan.hops.size());
   EXPECT_EQ(sim.recovery_hops, 0u);
@@ -118,7 +151,9 @@ TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
   EXPECT_NEAR(sim.height, plain.height, 0.15);
   EXPECT_GT(sim.extra_propellant, 0.0);
   EXPECT_GT(sim.propellant_used[0], plain.propellant_used[0]);
-  EXPECT_NEAR(sim.propellant_used[1], plain.propellant_used[1], 1e-9);
+  // Robot 2 flies its hops as before; only its guidance answers the different pull of its
+  // tether while robot 1 hangs.
+  EXPECT_NEAR(sim.propellant_used[1], plain.propellant_used[1], 1e-3 * plain.propellant_used[1]);
   EXPECT_GT(sim.time, plain.time + 1.0);
   EXPECT_NEAR(sim.time - plain.time, sim.extra_time, 1e-6);
 }

@@ -5,11 +5,13 @@
 /// wheels and their limits) steering the body to the commanded thrust direction. What the
 /// optimiser assumed (thrust pointing where it says, instantly) meets what the robot can do.
 
+#include <optional>
 #include <vector>
 
 #include "cliffhop/dynamics/hop_request.hpp"
 #include "cliffhop/dynamics/hop_solution.hpp"
 #include "cliffhop/dynamics/integrator.hpp"
+#include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/dynamics/robot_model.hpp"
 
 namespace cliffhop::dynamics {
@@ -19,6 +21,12 @@ struct ReplayOptions {
   DopriOptions integrator{};     ///< tolerances of the adaptive integrator
   double sample_interval{0.01};  ///< spacing of the recorded samples [s]; 0 records none
   AttitudeMode mode{AttitudeMode::kTrackBoth};  ///< attitude law (eq. 1's modes)
+  /// Fly closed-loop to the target (landing_guidance.hpp) instead of open-loop.
+  bool guided{false};
+  GuidanceOptions guidance{};  ///< gains of the guidance when guided
+  /// Where the robot actually starts, when not where the hop was solved from (a grip off its
+  /// planned site) [m]; empty: HopRequest::start_W.
+  std::optional<Eigen::Vector3d> start_W{};
 };
 
 /// One recorded instant of a replay.

@@ -2,26 +2,25 @@
 /// \file thrust_follower.hpp
 /// How a robot follows a piecewise-linear thrust profile with its engine fixed along body +z:
 /// the command of each instant (magnitude, direction, and the feed-forward body rate that
-/// turns the axis as the direction turns) for the PD attitude loop of eq. 1. While the engine
-/// is off the body holds the direction of the last burn, or turns to where the next burn will
-/// point when one follows a coast (a braking burn needs its direction on arrival). Shared by
+/// turns the axis as the direction turns) for the PD attitude loop of eq. 1, open-loop or
+/// guided to the landing point (landing_guidance.hpp). While the engine
+/// is off the body holds the direction of the last burn, or, in a coast before another burn,
+/// turns to where that burn will point, from rest to rest over the coast (a smoothstep of the
+/// angle; a braking burn needs its direction on arrival). Shared by
 /// the replay of one hop (hop_replay.hpp) and the simulation of a whole climb.
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/dynamics/robot_model.hpp"
 #include "cliffhop/dynamics/robot_state.hpp"
+#include "cliffhop/dynamics/thrust_node.hpp"
 
 namespace cliffhop::dynamics {
-
-/// One node of a thrust profile.
-struct ThrustNode {
-  double t{0.0};                                      ///< time since take-off [s]
-  Eigen::Vector3d thrust_W{Eigen::Vector3d::Zero()};  ///< thrust vector [N]
-};
 
 /// Commands along a thrust profile, linear between nodes. The profile has kinks at its nodes:
 /// integrate interval by interval (\ref interval), evaluating the command of that interval.
@@ -46,14 +45,28 @@ class ThrustFollower {
   [[nodiscard]] std::size_t interval(double t) const;
   /// Thrust of interval \p k at \p t [N] (t clamped to the interval).
   [[nodiscard]] Eigen::Vector3d thrust(std::size_t k, double t) const;
-  /// The command at \p t [s] in interval \p k for a robot in state \p s.
+  /// The command at \p t [s] in interval \p k for a robot in state \p s: the profile's, or
+  /// with guidance (\ref guide) the profile's corrected by feedback on \p s.
   [[nodiscard]] RobotCommand command(std::size_t k, double t, const RobotState& s) const;
+  /// Fly the profile closed-loop to its landing point (landing_guidance.hpp).
+  void guide(LandingGuidance guidance) { guidance_.emplace(std::move(guidance)); }
+  /// The guidance, or null when the profile is flown open-loop.
+  [[nodiscard]] const LandingGuidance* guidance() const {
+    return guidance_ ? &*guidance_ : nullptr;
+  }
 
  private:
   std::vector<ThrustNode> nodes_;
   AttitudeMode mode_;
   Eigen::Vector3d axis0_{Eigen::Vector3d::UnitZ()};
-  std::vector<Eigen::Vector3d> hold_axis_;  // per interval: the axis held while the engine is off
+  // Per interval, the axis while the engine is off: turning from `from` to `to` over [t0, t1]
+  // (a coast between two burns), else held at `to`.
+  struct Hold {
+    Eigen::Vector3d from, to;
+    double t0, t1;
+  };
+  std::vector<Hold> hold_;
+  std::optional<LandingGuidance> guidance_;
 };
 
 }  // namespace cliffhop::dynamics

@@ -33,6 +33,7 @@
 #include <Eigen/Core>
 
 #include "cliffhop/dynamics/integrator.hpp"
+#include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/site_source.hpp"
 
@@ -72,6 +73,11 @@ struct SimulationOptions {
   /// (the plan's start_sites and to_site), instead of the flat wall's grip. Must outlive the
   /// simulation; null for the flat wall.
   const SiteSource* sites{nullptr};
+  /// Fly each hop closed-loop to its planned site (dynamics/landing_guidance.hpp): its profile
+  /// is the nominal, corrected by feedback on the robot's state. Open-loop (false), each
+  /// profile is flown as planned from wherever the robot gripped, and the misses add up.
+  bool guided{true};
+  dynamics::GuidanceOptions guidance{};  ///< gains of the guidance when guided
   SimulationProgress progress{};
 };
 
@@ -107,11 +113,15 @@ struct ClimbSimulation {
   double planned_time{0.0};                ///< the plan's [s]
   std::vector<double> propellant_used;     ///< per robot, from the integrated mass [kg]
   std::vector<double> propellant_planned;  ///< per robot, the plan's [kg]
-  double landing_error_worst{0.0};  ///< over hops: |touchdown - (take-off + planned hop)| [m]
-  double landing_error_mean{0.0};   ///< [m]
-  double max_site_offset{0.0};      ///< largest distance of a grip from its planned site [m]
-  double peak_anchor_load{0.0};     ///< largest equivalent shear load of an anchor [N]
-  double min_anchor_margin{0.0};    ///< smallest capacity / load of an anchor over the climb [-]
+  /// Over hops: the distance of each touchdown from where it should have landed: the planned
+  /// site when guided, take-off + the planned hop's displacement when open-loop [m].
+  double landing_error_worst{0.0};
+  double landing_error_mean{0.0};  ///< [m]
+  /// Landing error of each planned hop flown, in plan order (recovery hops not included) [m].
+  std::vector<double> landing_errors;
+  double max_site_offset{0.0};    ///< largest distance of a grip from its planned site [m]
+  double peak_anchor_load{0.0};   ///< largest equivalent shear load of an anchor [N]
+  double min_anchor_margin{0.0};  ///< smallest capacity / load of an anchor over the climb [-]
   std::vector<double> peak_anchor_load_per_robot;  ///< [N]
   double max_tether_extension{0.0};                ///< largest L - L0 of a tether [m]
   double max_tether_length{0.0};                   ///< largest L [m]
