@@ -297,33 +297,23 @@ TEST(Dopri5, CountsRightHandSideCallsAndSteps) {
   EXPECT_GT(r.h_next, 0.0);
 }
 
-TEST(Dopri5, StepControllerLogAndExpApproximationsAreAccurate) {
-  // The controller's factor safety err^-expo1 facold^beta is computed as 2^y from log2(err^2)
-  // with inline polynomial approximations; their stated accuracy, over the whole range used.
-  double worst_log2 = 0.0;
-  for (double x = 1e-300; x < 1e300; x *= 1.0007) {
-    worst_log2 = std::max(worst_log2, std::abs(detail::log2Approx(x) - std::log2(x)));
+TEST(Dopri5, StepControllerPowersAreAccurate) {
+  // The controller's factor safety err^-expo1 facold^beta is formed from err^2 by table
+  // look-ups and a cubic (detail::ControllerPower); its stated accuracy, 2e-9 relative, over
+  // the whole range, for the exponents of beta = 0 (Hairer's 0.2: 0.1 on err^2), the default
+  // 0.04 and the largest allowed 0.2, and for the facold^beta side (negative q).
+  for (const double q : {0.1, 0.5 * (0.2 - 0.75 * 0.04), 0.5 * (0.2 - 0.75 * 0.2), -0.02, -0.1}) {
+    const detail::ControllerPower power(q);
+    double worst = 0.0;
+    for (double x = 1e-300; x < 1e300; x *= 1.000731) {
+      worst = std::max(worst, std::abs(power(x) / std::pow(x, -q) - 1.0));
+    }
+    RecordProperty("pow_rel_error_q" + formatNumber(q, 3), formatNumber(worst, 3));
+    EXPECT_LT(worst, 2e-9) << "q = " << q;
   }
-  double worst_exp2 = 0.0;
-  for (double y = -1000.0; y < 1000.0; y += 0.00317) {
-    worst_exp2 = std::max(worst_exp2, std::abs(detail::exp2Approx(y) / std::exp2(y) - 1.0));
-  }
-  // err^-0.17 from err^2 (Hairer's exponent 0.2 - 0.75 beta for beta = 0.04), as the
-  // controller forms it.
-  double worst_pow = 0.0;
-  for (double err2 = 1e-300; err2 < 1e300; err2 *= 1.0007) {
-    const double p = detail::exp2Approx(-0.085 * detail::log2Approx(err2));
-    worst_pow = std::max(worst_pow, std::abs(p / std::pow(err2, -0.085) - 1.0));
-  }
-  RecordProperty("log2_abs_error", formatNumber(worst_log2, 3));
-  RecordProperty("exp2_rel_error", formatNumber(worst_exp2, 3));
-  RecordProperty("pow_rel_error", formatNumber(worst_pow, 3));
-  EXPECT_LT(worst_log2, 3.1e-7);
-  EXPECT_LT(worst_exp2, 7.6e-8);
-  EXPECT_LT(worst_pow, 1.5e-7);
-  // Exact at the points where the polynomials' form makes them so.
-  EXPECT_EQ(detail::log2Approx(1.0), 0.0);
-  EXPECT_EQ(detail::log2Approx(0x1p-700), -700.0);
+  // Made once per exponent and shared.
+  EXPECT_EQ(detail::sharedControllerPower(0.085), detail::sharedControllerPower(0.085));
+  EXPECT_NE(detail::sharedControllerPower(0.085), detail::sharedControllerPower(0.1));
 }
 
 TEST(Dopri5, StepRatioBoundsAreExact) {

@@ -28,6 +28,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -89,7 +91,7 @@ struct IntegrationResult {
 /// [fac_min, fac_max], err_prev being the error of the last accepted step (floored at 1e-4);
 /// a PI controller, beta = 0 giving the classic err^(-1/5) rule. After a rejection the step
 /// only shrinks, and the step following a rejection does not grow (Hairer's DOPRI5). The
-/// powers are computed to about 1e-7 relative (the bounds fac_min, fac_max exactly).
+/// powers are computed to about 2e-9 relative (the bounds fac_min, fac_max exactly).
 struct DopriOptions {
   double rel_tol{1e-9};   ///< relative tolerance per component [-], >= 0
   double abs_tol{1e-12};  ///< absolute tolerance per component [units of the state], >= 0
@@ -232,38 +234,68 @@ template <OdeState State>
   return {c, k.data()};
 }
 
-/// log2(x) for a positive normal double \p x, to within 3.1e-7 (absolute), branch-free and
-/// without division: x = 2^k z with z in [sqrt(1/2), sqrt(2)) taken from its bits, and
-/// log2(z) = r P(r), r = z - 1, with P of degree 6 fitted to the least maximum error on that
-/// interval, evaluated by Estrin's scheme. For the step-size controller, whose result the
-/// next step waits for: inline, with a shorter dependency chain than a call of std::log.
-[[nodiscard]] inline double log2Approx(double x) noexcept {
-  const auto ix = std::bit_cast<std::uint64_t>(x);
-  constexpr std::uint64_t kSqrtHalf = 0x3fe6a09e667f3bcdULL;  // the bits of sqrt(1/2)
-  const std::uint64_t tmp = ix - kSqrtHalf;
-  const std::int64_t k = static_cast<std::int64_t>(tmp) >> 52;
-  const double r = std::bit_cast<double>(ix - (tmp & (std::uint64_t{0xfff} << 52))) - 1.0;
-  const double r2 = r * r;
-  const double p =
-      ((1.4426997263221818 - 0.72137587137334761 * r) +
-       r2 * (0.48046503192074298 - 0.35896185469377997 * r)) +
-      (r2 * r2) * ((0.29726261595274729 - 0.27269789071900882 * r) + r2 * 0.17063435108949896);
-  return static_cast<double>(k) + r * p;
-}
+/// x^(-q) for a fixed exponent q, |q| <= 1/8, and x in [1e-300, 1e300], to within 2e-9
+/// (relative), by three table look-ups and a cubic, without division: for the step-size
+/// controller, whose result the next step waits for (a chain about half as long as 2^(-q log2 x)
+/// by polynomial approximations of log2 and exp2, which it replaced). With x = 2^e m, m in [1, 2),
+/// e + 1024 = 32 a + b and c_j the middle of the part j of [1, 2) cut in 32 that holds m:
+/// x^(-q) = 2^(-q (32 a - 1024)) 2^(-q b) c_j^(-q) (1 + t)^(-q), t = m / c_j - 1, |t| <= 1/64,
+/// the first three from tables made for q, the last its binomial series to t^3.
+class ControllerPower {
+ public:
+  ControllerPower() = default;
+  explicit ControllerPower(double q) {
+    for (std::size_t a = 0; a < kHi; ++a) {
+      hi_[a] = std::exp2(-q * 32.0 * (static_cast<double>(a) - 32.0));
+    }
+    for (std::size_t b = 0; b < kLo; ++b) lo_[b] = std::exp2(-q * static_cast<double>(b));
+    for (std::size_t j = 0; j < kMid; ++j) {
+      inv_[j] = 1.0 / (1.0 + (static_cast<double>(j) + 0.5) / 32.0);
+      mid_[j] = std::pow(inv_[j], q);  // c_j^(-q) for c_j = 1 / inv_[j] as rounded
+    }
+    c1_ = -q;
+    c2_ = q * (q + 1.0) / 2.0;
+    c3_ = -q * (q + 1.0) * (q + 2.0) / 6.0;
+  }
 
-/// 2^y for |y| < 1000, to within 7.5e-8 (relative), branch-free: 2^n 2^f with n the nearest
-/// integer to y (rounded by adding and subtracting 1.5 2^52) and f in [-1/2, 1/2], 2^f a
-/// degree-5 polynomial fitted to the least maximum relative error. See log2Approx().
-[[nodiscard]] inline double exp2Approx(double y) noexcept {
-  constexpr double kShifter = 0x1.8p52;
-  const double shifted = y + kShifter;  // its low mantissa bits hold n + 2^51
-  const double f = y - (shifted - kShifter);
-  const double scale = std::bit_cast<double>((std::bit_cast<std::uint64_t>(shifted) + 1023) << 52);
-  const double f2 = f * f;
-  const double p = ((1.0000000716546559 + 0.69314696706386475 * f) +
-                    f2 * (0.24022119723933996 + 0.055507132749611112 * f)) +
-                   (f2 * f2) * (0.0096755413306769772 + 0.0013276471519543018 * f);
-  return p * scale;
+  /// x^(-q) for x in [1e-300, 1e300]. Always inlined: a call would lengthen the chain.
+  [[nodiscard, gnu::always_inline]] inline double operator()(double x) const noexcept {
+    const auto ix = std::bit_cast<std::uint64_t>(x);
+    const auto e1024 = static_cast<std::size_t>(ix >> 52) + 1;  // e + 1024, x > 0
+    const auto j = static_cast<std::size_t>(ix >> 47) & (kMid - 1);
+    const double m = std::bit_cast<double>((ix & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
+    const double t = m * inv_[j] - 1.0;
+    const double t2 = t * t;
+    const double p = (1.0 + c1_ * t) + t2 * (c2_ + c3_ * t);
+    return (hi_[e1024 >> 5] * lo_[e1024 & (kLo - 1)]) * (mid_[j] * p);
+  }
+
+ private:
+  static constexpr std::size_t kHi = 64;
+  static constexpr std::size_t kLo = 32;
+  static constexpr std::size_t kMid = 32;
+  double hi_[kHi]{};
+  double lo_[kLo]{};
+  double inv_[kMid]{};
+  double mid_[kMid]{};
+  double c1_{0.0};
+  double c2_{0.0};
+  double c3_{0.0};
+};
+
+/// The ControllerPower of exponent \p q, made once per q for the whole program (its tables
+/// cost some 100 calls of std::exp2 and std::pow; an integrator is often made for one short
+/// solve) and never freed. Thread-safe. Never inlined (once per integrator; see
+/// Dopri5::integrate() on GCC's inlining budgets).
+[[nodiscard, gnu::noinline]] inline const ControllerPower* sharedControllerPower(double q) {
+  static std::mutex mutex;
+  static std::vector<std::pair<double, std::unique_ptr<const ControllerPower>>> made;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& [made_q, power] : made) {
+    if (made_q == q) return power.get();
+  }
+  made.emplace_back(q, std::make_unique<const ControllerPower>(q));
+  return made.back().second.get();
 }
 
 }  // namespace detail
@@ -346,7 +378,11 @@ template <OdeState State>
 class Dopri5 {
  public:
   /// Throws InputError if \p options is invalid (see validate()).
-  explicit Dopri5(const DopriOptions& options = {}) : options_(options) { validate(options_); }
+  explicit Dopri5(const DopriOptions& options = {}) : options_(options) {
+    validate(options_);
+    err_power_ = detail::sharedControllerPower(0.5 * (0.2 - 0.75 * options_.beta));
+    facold_power_ = detail::sharedControllerPower(-0.5 * options_.beta);
+  }
 
   [[nodiscard]] const DopriOptions& options() const noexcept { return options_; }
 
@@ -385,11 +421,18 @@ class Dopri5 {
     const DopriOptions& o = options_;
     IntegrationResult<State> res;
     // The state and first stage of the current step, and those of the next one: an accepted
-    // step swaps the pointers (FSAL: the last stage of a step is the first of the next).
-    State* x = &xa_;
-    State* x_new = &xb_;
-    State* k1 = &k1_;
-    State* k7 = &k7_;
+    // step swaps the pointers (FSAL: the last stage of a step is the first of the next). For a
+    // fixed-size state they point to locals of this function, as the stages are (kLocalWork).
+    State local_x;
+    State local_x_new;
+    State local_k1;
+    State local_k7;
+    Stages local_stages;
+    State* x = kLocalWork ? &local_x : &xa_;
+    State* x_new = kLocalWork ? &local_x_new : &xb_;
+    State* k1 = kLocalWork ? &local_k1 : &k1_;
+    State* k7 = kLocalWork ? &local_k7 : &k7_;
+    Stages& st = kLocalWork ? local_stages : stages_;
     double t = t0;
     *x = x0;
     notifyPoint(observer, t, std::as_const(*x));
@@ -410,14 +453,14 @@ class Dopri5 {
         o.h_init > 0.0 ? std::min(o.h_init, o.h_max) : initialStep(rhs, t, dir, *x, *k1, res);
     // Hairer's controller: fac11 = err^expo1 and fac = fac11 / facold^beta, the next step
     // h / fac with fac clamped to [1 / fac_max, 1 / fac_min]. Here as h times safety
-    // err^-expo1 facold^beta clamped to [fac_min, fac_max], on base-2 logarithms of err^2
-    // with detail::log2Approx and detail::exp2Approx (the factor to about 1e-7 relative), no
-    // division: the next step waits for this chain, and it is shorter than std::log and
-    // std::exp (on the hop of bench_integrator, a solve is 6 % faster for it).
-    const double half_expo1 = 0.5 * (0.2 - 0.75 * o.beta);
-    const double log2_safety = std::log2(o.safety);
-    // log2(safety facold^beta), the part of the factor known before the step's error.
-    double log2_gain = log2_safety + o.beta * kLog2FacoldMin;
+    // err^-expo1 facold^beta clamped to [fac_min, fac_max], the powers of err^2 by
+    // detail::ControllerPower (to about 2e-9 relative), no division: the next step waits for
+    // this chain, and it is shorter than std::pow (on the hop of bench_integrator, a solve is
+    // 6 % faster for polynomial approximations of log2 and exp2, 2-3 % more for the tables).
+    // safety facold^beta, the part of the factor known before the step's error.
+    const detail::ControllerPower& err_power = *err_power_;
+    const detail::ControllerPower& facold_power = *facold_power_;
+    double gain = o.safety * facold_power(kFacoldMin * kFacoldMin);
     const double t_scale = std::max(std::abs(t0), std::abs(t_end));
     bool reject = false;
     for (;;) {
@@ -434,17 +477,16 @@ class Dopri5 {
       if (last) h = std::abs(t_end - t);
       const double t_new = last ? t_end : t + dir * h;
       const double hs = last ? t_end - t : dir * h;
-      const double err2 = attempt(rhs, t, hs, t_new, *x, *k1, *x_new, *k7);
+      const double err2 = attempt(rhs, t, hs, t_new, *x, *k1, st, *x_new, *k7);
       res.rhs_evaluations += 6;
       if (err2 <= 1.0) {
-        const double log2_err2 = detail::log2Approx(std::max(err2, 1e-300));
-        double h_new = h * std::clamp(detail::exp2Approx(log2_gain - half_expo1 * log2_err2),
-                                      o.fac_min, o.fac_max);
-        log2_gain = log2_safety + o.beta * std::max(0.5 * log2_err2, kLog2FacoldMin);
+        double h_new =
+            h * std::clamp(gain * err_power(std::max(err2, 1e-300)), o.fac_min, o.fac_max);
+        gain = o.safety * facold_power(std::max(err2, kFacoldMin * kFacoldMin));
         ++res.steps_accepted;
         bool dense_built = false;
-        if (!events.empty() &&
-            locateEvents(rhs, events, t0, t, hs, t_new, *x, *x_new, *k1, *k7, res, dense_built)) {
+        if (!events.empty() && locateEvents(rhs, events, t0, t, hs, t_new, *x, *x_new, *k1, st, *k7,
+                                            res, dense_built)) {
           res.status = IntegrationStatus::kEvent;
           res.h_next = dir * std::min(h, o.h_max);
           if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
@@ -455,7 +497,7 @@ class Dopri5 {
           return res;
         }
         if constexpr (!detail::kNoObserver<Observer> && !PointObserver<Observer, State>) {
-          if (!dense_built) dense_.build(t, hs, *x, *x_new, *k1, k3_, k4_, k5_, k6_, *k7);
+          if (!dense_built) dense_.build(t, hs, *x, *x_new, *k1, st.k3, st.k4, st.k5, st.k6, *k7);
           observer(std::as_const(dense_));
         }
         notifyPoint(observer, t_new, std::as_const(*x_new));
@@ -473,8 +515,7 @@ class Dopri5 {
       } else {
         // Hairer's h / min(1 / fac_min, fac11 / safety); err^2 is infinite or NaN if the step
         // left the domain of rhs or overflowed.
-        const double log2_err2 = detail::log2Approx(err2 <= 1e300 ? err2 : 1e300);
-        h *= std::max(o.fac_min, detail::exp2Approx(log2_safety - half_expo1 * log2_err2));
+        h *= std::max(o.fac_min, o.safety * err_power(err2 <= 1e300 ? err2 : 1e300));
         reject = true;
         ++res.steps_rejected;
       }
@@ -512,8 +553,8 @@ class Dopri5 {
     for (std::int64_t k = 1; k <= n; ++k) {
       const double t_new = k == n ? t_end : t0 + static_cast<double>(k) * hs;
       const double hk = t_new - t;
-      stages(rhs, t, hk, t_new, *x, k1_);
-      solution(hk, *x, k1_, *x_new);
+      stages(rhs, t, hk, t_new, *x, k1_, stages_);
+      solution(hk, *x, k1_, stages_, *x_new);
       std::swap(x, x_new);
       t = t_new;
       res.rhs_evaluations += 5;
@@ -531,7 +572,7 @@ class Dopri5 {
 
  private:
   static constexpr double kEps = std::numeric_limits<double>::epsilon();
-  static constexpr double kLog2FacoldMin = -13.287712379549449;  // log2(1e-4), Hairer's floor
+  static constexpr double kFacoldMin = 1e-4;  // Hairer's floor of err_prev
 
   struct Candidate {
     double t;
@@ -539,18 +580,38 @@ class Dopri5 {
     bool rising;
   };
 
+  /// The stage argument and stages 2..6 of a step.
+  struct Stages {
+    State xs;
+    State k2;
+    State k3;
+    State k4;
+    State k5;
+    State k6;
+  };
+
+  /// Whether integrate() keeps its state, first and last stages, stages 2..6 and stage
+  /// argument in locals of its own rather than in the members: for fixed-size states (no
+  /// allocation). With the right-hand side inlined into the step loop, GCC then places them
+  /// itself (registers and stack slots), and no store to them can alias what the right-hand side
+  /// reads through its references: on the hop of bench_integrator a solve is 5-7 % faster so,
+  /// and 3 % slower with the right-hand side out of line (issue #4; docs/simulation.md).
+  /// Dynamic-size states use the members, so that one instance reused for many solves
+  /// allocates once.
+  static constexpr bool kLocalWork = State::SizeAtCompileTime != Eigen::Dynamic;
+
   void resize(Eigen::Index n) {
     xa_.resize(n);
     xb_.resize(n);
-    xs_.resize(n);
     xe_.resize(n);
     k1_.resize(n);
-    k2_.resize(n);
-    k3_.resize(n);
-    k4_.resize(n);
-    k5_.resize(n);
-    k6_.resize(n);
     k7_.resize(n);
+    stages_.xs.resize(n);
+    stages_.k2.resize(n);
+    stages_.k3.resize(n);
+    stages_.k4.resize(n);
+    stages_.k5.resize(n);
+    stages_.k6.resize(n);
     dense_.resize(n);
   }
 
@@ -562,34 +623,36 @@ class Dopri5 {
   }
 
   /// Stages 2..6 of a step of size \p h from (\p t, \p x), given \p k1 = f(t, x), into
-  /// k2_..k6_; \p t_new is t + h as the caller rounds it (the time of stage 6). Each stage
+  /// st.k2..st.k6; \p t_new is t + h as the caller rounds it (the time of stage 6). Each stage
   /// argument is x + sum_j (h a_ij) k_j summed from k1 on, so that the stage just computed
   /// enters last: one multiply-add between a call of \p rhs and the next one's argument.
   template <class Rhs>
-  void stages(Rhs& rhs, double t, double h, double t_new, const State& x, const State& k1) {
+  static void stages(Rhs& rhs, double t, double h, double t_new, const State& x, const State& k1,
+                     Stages& st) {
     using namespace dopri5;
     using detail::combine;
     using detail::term;
-    combine(xs_, x, term(h * a21, k1));
-    rhs(t + c2 * h, std::as_const(xs_), k2_);
-    combine(xs_, x, term(h * a31, k1), term(h * a32, k2_));
-    rhs(t + c3 * h, std::as_const(xs_), k3_);
-    combine(xs_, x, term(h * a41, k1), term(h * a42, k2_), term(h * a43, k3_));
-    rhs(t + c4 * h, std::as_const(xs_), k4_);
-    combine(xs_, x, term(h * a51, k1), term(h * a52, k2_), term(h * a53, k3_), term(h * a54, k4_));
-    rhs(t + c5 * h, std::as_const(xs_), k5_);
-    combine(xs_, x, term(h * a61, k1), term(h * a62, k2_), term(h * a63, k3_), term(h * a64, k4_),
-            term(h * a65, k5_));
-    rhs(t_new, std::as_const(xs_), k6_);
+    combine(st.xs, x, term(h * a21, k1));
+    rhs(t + c2 * h, std::as_const(st.xs), st.k2);
+    combine(st.xs, x, term(h * a31, k1), term(h * a32, st.k2));
+    rhs(t + c3 * h, std::as_const(st.xs), st.k3);
+    combine(st.xs, x, term(h * a41, k1), term(h * a42, st.k2), term(h * a43, st.k3));
+    rhs(t + c4 * h, std::as_const(st.xs), st.k4);
+    combine(st.xs, x, term(h * a51, k1), term(h * a52, st.k2), term(h * a53, st.k3),
+            term(h * a54, st.k4));
+    rhs(t + c5 * h, std::as_const(st.xs), st.k5);
+    combine(st.xs, x, term(h * a61, k1), term(h * a62, st.k2), term(h * a63, st.k3),
+            term(h * a64, st.k4), term(h * a65, st.k5));
+    rhs(t_new, std::as_const(st.xs), st.k6);
   }
 
   /// The 5th-order solution at the end of the step of size \p h from \p x whose stages are
-  /// \p k1, k3_..k6_, into \p out.
-  void solution(double h, const State& x, const State& k1, State& out) const {
+  /// \p k1, st.k3..st.k6, into \p out.
+  static void solution(double h, const State& x, const State& k1, const Stages& st, State& out) {
     using namespace dopri5;
     using detail::term;
-    detail::combine(out, x, term(h * b1, k1), term(h * b3, k3_), term(h * b4, k4_),
-                    term(h * b5, k5_), term(h * b6, k6_));
+    detail::combine(out, x, term(h * b1, k1), term(h * b3, st.k3), term(h * b4, st.k4),
+                    term(h * b5, st.k5), term(h * b6, st.k6));
   }
 
   /// One attempted step of size \p h from (\p t, \p x) with \p k1 = f(t, x): the stages, the
@@ -599,18 +662,18 @@ class Dopri5 {
   /// the step overflowed or rhs returned non-finite values.
   template <class Rhs>
   double attempt(Rhs& rhs, double t, double h, double t_new, const State& x, const State& k1,
-                 State& x_new, State& k7) {
+                 Stages& st, State& x_new, State& k7) {
     using namespace dopri5;
-    stages(rhs, t, h, t_new, x, k1);
-    solution(h, x, k1, x_new);
+    stages(rhs, t, h, t_new, x, k1, st);
+    solution(h, x, k1, st, x_new);
     rhs(t_new, std::as_const(x_new), k7);
     // k7 enters last and the weights 1 / sk do not depend on it: only its term, a square and
     // the sum wait for the last call of rhs, the rest can be formed while it runs.
     const Eigen::Index n = detail::stateSize(x);
     const double atol = options_.abs_tol;
     const double rtol = options_.rel_tol;
-    const double *xp = x.data(), *xn = x_new.data(), *p1 = k1.data(), *p3 = k3_.data(),
-                 *p4 = k4_.data(), *p5 = k5_.data(), *p6 = k6_.data(), *p7 = k7.data();
+    const double *xp = x.data(), *xn = x_new.data(), *p1 = k1.data(), *p3 = st.k3.data(),
+                 *p4 = st.k4.data(), *p5 = st.k5.data(), *p6 = st.k6.data(), *p7 = k7.data();
     double sum = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const double sk_inv = 1.0 / (atol + rtol * std::max(std::abs(xp[i]), std::abs(xn[i])));
@@ -632,25 +695,28 @@ class Dopri5 {
     const double dny = (x.array() / sk).square().sum();
     double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
     h = std::min(h, o.h_max);
-    xs_.noalias() = x + (dir * h) * k1;
-    rhs(t + dir * h, std::as_const(xs_), k2_);
+    State& xs = stages_.xs;
+    State& k2 = stages_.k2;
+    xs.noalias() = x + (dir * h) * k1;
+    rhs(t + dir * h, std::as_const(xs), k2);
     ++res.rhs_evaluations;
-    const double der2 = std::sqrt(((k2_ - k1).array() / sk).square().sum()) / h;
+    const double der2 = std::sqrt(((k2 - k1).array() / sk).square().sum()) / h;
     const double der12 = std::max(der2, std::sqrt(dnf));
     const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 0.2);
     h = std::min({100.0 * h, h1, o.h_max});
     return std::isfinite(h) && h > 0.0 ? h : 1e-6;
   }
 
-  /// Checks the accepted step [t, t_new] from \p x to \p x_new (stages \p k1, k2_..k6_,
+  /// Checks the accepted step [t, t_new] from \p x to \p x_new (stages \p k1, \p st,
   /// \p k7) for event crossings, records the hits in \p res in time order, and returns true if
   /// a terminal one stopped the integration (res.t and res.x set to it). Builds dense_ if it
   /// needs it.
   template <class Rhs>
   [[gnu::noinline]] bool locateEvents(Rhs& rhs, std::span<const Event<State>> events, double t0,
                                       double t, double h, double t_new, const State& x,
-                                      const State& x_new, const State& k1, const State& k7,
-                                      IntegrationResult<State>& res, bool& dense_built) {
+                                      const State& x_new, const State& k1, Stages& st,
+                                      const State& k7, IntegrationResult<State>& res,
+                                      bool& dense_built) {
     const DopriOptions& o = options_;
     candidates_.clear();
     for (std::size_t i = 0; i < events.size(); ++i) {
@@ -665,7 +731,7 @@ class Dopri5 {
         continue;
       }
       if (!dense_built) {
-        dense_.build(t, h, x, x_new, k1, k3_, k4_, k5_, k6_, k7);
+        dense_.build(t, h, x, x_new, k1, st.k3, st.k4, st.k5, st.k6, k7);
         dense_built = true;
       }
       const auto g_on_step = [&](double tt) {
@@ -690,12 +756,12 @@ class Dopri5 {
       hit.terminal = events[c.index].terminal;
       if (o.refine_event_state && c.t != t) {
         // One Dormand–Prince step from (t, x) to the event time; k1 is still f(t, x). It
-        // overwrites k2_..k6_, which the dense output no longer needs.
+        // overwrites st, which the dense output no longer needs.
         const double he = c.t - t;
-        stages(rhs, t, he, c.t, x, k1);
+        stages(rhs, t, he, c.t, x, k1, st);
         res.rhs_evaluations += 5;
         hit.x.resize(x.size());
-        solution(he, x, k1, hit.x);
+        solution(he, x, k1, st, hit.x);
       } else {
         hit.x.resize(x.size());
         dense_.evaluate(c.t, hit.x);
@@ -711,17 +777,15 @@ class Dopri5 {
   }
 
   DopriOptions options_;
-  State xa_;  // the state at the start and at the end of a step, in turns
+  // x^-(0.2 - 0.75 beta) / 2 and x^(beta / 2): err^-expo1 and facold^beta from err^2.
+  const detail::ControllerPower* err_power_{nullptr};
+  const detail::ControllerPower* facold_power_{nullptr};
+  State xa_;  // the state at the start and at the end of a step, in turns (dynamic size)
   State xb_;
-  State xs_;  // stage argument
   State xe_;  // dense output sample for event functions
-  State k1_;  // k1_ and k7_ are the first and last stages, in turns (FSAL)
-  State k2_;
-  State k3_;
-  State k4_;
-  State k5_;
-  State k6_;
+  State k1_;  // k1_ and k7_ are the first and last stages, in turns (FSAL; dynamic size)
   State k7_;
+  Stages stages_;  // stage argument and stages 2..6 (dynamic size; initialStep(), fixed steps)
   DopriDenseOutput<State> dense_;
   std::vector<double> g_;              // event functions at the start of the current step
   std::vector<Candidate> candidates_;  // crossings found in the current step
