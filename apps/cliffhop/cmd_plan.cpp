@@ -193,6 +193,19 @@ Runner addPlanCommand(CLI::App& app) {
     if (o->terrain.empty()) plan.wall_spines = o->wall_spines;  // for cliffhop simulate
     if (!o->terrain.empty()) plan.terrain_file = o->terrain;    // the replay draws it
 
+    // How the hops fly alone in the 6-DOF model (terrain plans): the wheels' verdict.
+    constexpr double kFlownTolerance = 0.05;  // [m]
+    std::size_t flown = 0, flown_off = 0, flown_off_shooting = 0;
+    double flown_worst = 0.0;
+    for (const planner::PlannedHop& h : plan.hops) {
+      if (!h.flown_miss) continue;
+      ++flown;
+      flown_worst = std::max(flown_worst, *h.flown_miss);
+      if (*h.flown_miss > kFlownTolerance) {
+        ++flown_off;
+        if (h.solver != "ipopt") ++flown_off_shooting;
+      }
+    }
     const nlohmann::ordered_json pj = planner::toJson(plan);
     if (!o->out.empty() && r.solved) {
       writeTextFileAtomically(o->out, pj.dump(1) + "\n");
@@ -204,6 +217,13 @@ Runner addPlanCommand(CLI::App& app) {
       j["planner"] = plan.planner;
       j["planning_time_s"] = seconds;
       j["repairs"] = r.repairs;
+      if (flown > 0) {
+        j["flown"] = {{"hops", flown},
+                      {"missing_over_m", kFlownTolerance},
+                      {"missing", flown_off},
+                      {"missing_by_shooting", flown_off_shooting},
+                      {"worst_miss_m", flown_worst}};
+      }
       j["totals"] = pj["totals"];
       if (!o->out.empty() && r.solved) j["plan_file"] = o->out;
       printJson(j);
@@ -224,6 +244,17 @@ Runner addPlanCommand(CLI::App& app) {
         std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
       }
       std::cout << ")\n";
+      if (flown > 0) {
+        std::cout << "  flown alone in the 6-DOF model (open-loop, the PD loop steering): "
+                  << flown - flown_off << " of " << flown << " hops land within "
+                  << formatNumber(kFlownTolerance * 100.0, 3) << " cm, worst "
+                  << formatNumber(flown_worst, 3) << " m";
+        if (flown_off > 0) {
+          std::cout << "; " << flown_off << " (" << flown_off_shooting
+                    << " by the shooting) turn the thrust faster than the wheels follow";
+        }
+        std::cout << "\n";
+      }
       Table tab({"robot", "propellant used [g]", "left [g]"});
       for (std::size_t k = 0; k < t.propellant_used.size(); ++k) {
         tab.add({std::to_string(k + 1), formatNumber(t.propellant_used[k] * 1000.0, 5),

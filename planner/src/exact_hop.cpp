@@ -2,6 +2,7 @@
 
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/dynamics/hop_replay.hpp"
 #include "cliffhop/dynamics/hop_shooting.hpp"
 
 namespace cliffhop::planner {
@@ -62,6 +63,14 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   ph.mass_before = mass;
   ph.solver = hop.solver;
   for (const dynamics::HopNode& node : hop.nodes) ph.thrust.push_back({node.t, node.thrust_W});
+  // Can the robot fly it? Its replay in the 6-DOF model with the PD loop (microseconds).
+  dynamics::ReplayOptions replay;
+  replay.sample_interval = 0.0;
+  const dynamics::HopReplay flown = dynamics::replayHop(hop, req, replay);
+  if (flown.ok) {
+    ph.flown_miss = flown.landing_error;
+    ph.flown_pointing_error_deg = flown.max_pointing_error_deg;
+  }
   return ph;
 }
 

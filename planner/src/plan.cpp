@@ -127,6 +127,8 @@ nlohmann::ordered_json toJson(const Plan& p) {
     o["mass_before_kg"] = h.mass_before;
     o["contingency_margin"] = h.contingency_margin;
     o["solver"] = h.solver;
+    if (h.flown_miss) o["flown_miss_m"] = *h.flown_miss;
+    if (h.flown_pointing_error_deg) o["flown_pointing_error_deg"] = *h.flown_pointing_error_deg;
     auto th = nlohmann::ordered_json::array();
     for (const ThrustPoint& t : h.thrust)
       th.push_back({{"t_s", t.t}, {"thrust_n", vec(t.thrust_W)}});
@@ -207,6 +209,16 @@ Plan planFromJson(const nlohmann::json& j, const std::string& source) {
         rd.fail(path + ".solver", "must be \"ipopt\" or \"nlopt-slsqp\", got " + sv.dump());
       }
       h.solver = sv.get<std::string>();
+    }
+    if (o.contains("flown_miss_m")) {
+      h.flown_miss = rd.number(o, "flown_miss_m", path);
+      if (!(*h.flown_miss >= 0.0)) rd.fail(path + ".flown_miss_m", "must be >= 0 m");
+    }
+    if (o.contains("flown_pointing_error_deg")) {
+      h.flown_pointing_error_deg = rd.number(o, "flown_pointing_error_deg", path);
+      if (!(*h.flown_pointing_error_deg >= 0.0)) {
+        rd.fail(path + ".flown_pointing_error_deg", "must be >= 0 deg");
+      }
     }
     const auto& th = rd.array(o, "thrust_profile", path);
     double last_t = -std::numeric_limits<double>::infinity();

@@ -72,6 +72,28 @@ TEST(Plan, JsonRoundTripOfTheWallGrip) {
   EXPECT_THROW((void)planFromJson(bad, "plan.json"), InputError);
 }
 
+TEST(Plan, JsonRoundTripOfHowAHopFlies) {
+  Plan p = twoHopPlan();
+  p.hops[0].flown_miss = 0.012;
+  p.hops[0].flown_pointing_error_deg = 0.8;
+  const auto j = toJson(p);
+  EXPECT_EQ(j["hops"][0]["flown_miss_m"], 0.012);
+  EXPECT_FALSE(j["hops"][1].contains("flown_miss_m"));
+  const Plan q = planFromJson(nlohmann::json::parse(j.dump()), "plan.json");
+  ASSERT_TRUE(q.hops[0].flown_miss && q.hops[0].flown_pointing_error_deg);
+  EXPECT_EQ(*q.hops[0].flown_miss, 0.012);
+  EXPECT_FALSE(q.hops[1].flown_miss);
+  EXPECT_EQ(toJson(q).dump(), j.dump());
+  auto bad = nlohmann::json::parse(j.dump());
+  bad["hops"][0]["flown_miss_m"] = -0.1;
+  try {
+    (void)planFromJson(bad, "plan.json");
+    ADD_FAILURE() << "a negative miss was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hops[0].flown_miss_m"));
+  }
+}
+
 TEST(Plan, BadFieldsAreNamed) {
   auto j = nlohmann::json::parse(toJson(twoHopPlan()).dump());
   auto expectError = [](const nlohmann::json& bad, const std::string& key,

@@ -68,10 +68,17 @@ TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
   const PlanResult plan = planFromSearch(s, sites, found, 8.0, "stance-search", "propellant");
   ASSERT_TRUE(plan.solved) << plan.reason;
   EXPECT_GE(plan.plan.totals.height_climbed, 8.0 - 0.35);
+  // Each exact hop is flown alone in the 6-DOF model: the plan says how far it lands from its
+  // site open-loop (the PD loop lagging the thrust's turns), and most land within centimetres.
+  std::size_t close = 0;
   for (const PlannedHop& h : plan.plan.hops) {
     EXPECT_GT(h.propellant, 0.0);
     EXPECT_GE(h.contingency_margin, 1.0);
+    ASSERT_TRUE(h.flown_miss && h.flown_pointing_error_deg);
+    EXPECT_GE(*h.flown_miss, 0.0);
+    close += *h.flown_miss < 0.05 ? 1 : 0;
   }
+  EXPECT_GT(close, plan.plan.hops.size() / 2);
 }
 
 }  // namespace

@@ -41,6 +41,13 @@ struct PlannedHop {
   /// Optimiser that made the profile: "ipopt" (collocation), or "nlopt-slsqp" (shooting) for
   /// the few hops Ipopt does not converge on. JSON key "solver", optional ("ipopt").
   std::string solver{"ipopt"};
+  /// The profile flown alone in the 6-DOF model, open-loop from the hop's start, the PD loop
+  /// steering the engine (dynamics/hop_replay.hpp): how far it lands from to_W [m] and the
+  /// worst angle between the body's axis and the commanded thrust [deg]. Large when the
+  /// profile turns the thrust faster than the wheels can follow. Set by the exact solve of a
+  /// terrain plan; JSON keys "flown_miss_m", "flown_pointing_error_deg", optional.
+  std::optional<double> flown_miss;
+  std::optional<double> flown_pointing_error_deg;
 };
 
 /// Totals of a plan.
