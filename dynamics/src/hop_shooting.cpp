@@ -61,14 +61,15 @@ class Shooting {
     const double T = req_.robot.thruster.thrust_max;
     Point s{0.0, req_.start_W, Eigen::Vector3d::Zero(), req_.takeoffMass(),
             Eigen::Vector3d::Zero()};
-    // The thrust of each phase: the burn's direction turns linearly in angle, the brake's is
-    // fixed, the coast has none.
+    // The thrust of each phase: the burn's direction angles turn from rest to rest (a
+    // smoothstep in time), the brake's are fixed, the coast has none.
     enum class Phase { kBurn, kCoast, kBrake };
     auto thrustAt = [&](double t, Phase phase) -> Eigen::Vector3d {
       if (phase == Phase::kCoast) return Eigen::Vector3d::Zero();
       if (phase == Phase::kBrake) return T * direction(z[7], z[8]);
       const double u = tb > 0.0 ? std::clamp(t / tb, 0.0, 1.0) : 0.0;
-      return T * direction(z[2] + u * (z[3] - z[2]), z[4] + u * (z[5] - z[4]));
+      const double w = u * u * (3.0 - 2.0 * u);
+      return T * direction(z[2] + w * (z[3] - z[2]), z[4] + w * (z[5] - z[4]));
     };
     struct D {
       Eigen::Vector3d dp, dv;

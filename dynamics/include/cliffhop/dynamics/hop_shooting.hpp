@@ -1,7 +1,8 @@
 #pragma once
 /// \file hop_shooting.hpp
 /// The second hop optimiser, a different method on the same problem: single shooting with
-/// NLopt's SLSQP. A full-thrust burn whose direction angles vary linearly in time, then a
+/// NLopt's SLSQP. A full-thrust burn whose direction angles turn from rest to rest (a
+/// smoothstep in time: the body leaves the wall at rest and cannot start turning at a rate), then a
 /// coast; six unknowns (burn and coast durations, the angles at both ends of the burn), the
 /// trajectory integrated with RK4, gradients by central differences; optionally a final
 /// braking burn (ShootingOptions::brake). It runs beside Ipopt's
