@@ -4,7 +4,11 @@
 // hop solved exactly, planClimb). Prints each phase's wall and CPU
 // time and what it produced; --json for a script. Not a Google Benchmark: one run is 30-60 s.
 //
-//   climb_cliff [--goal M] [--seed N] [--json]
+//   climb_cliff [--goal M] [--seed N] [--wheel-torque NM] [--json]
+//
+// --wheel-torque: the robots' reaction-wheel torque [N m] (default the scenario's 0.02; the
+// paper gives none). With 0.1 N m the 254 m climb's hops can be flown and its simulation
+// passes (docs/planner.md).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -50,17 +54,24 @@ int main(int argc, char** argv) {
   double goal = 254.0;
   int seed = 1;
   bool json = false;
+  double wheel_torque = 0.0;  // 0: the scenario's
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--goal" && i + 1 < argc) {
       goal = std::atof(argv[++i]);
     } else if (a == "--seed" && i + 1 < argc) {
       seed = std::atoi(argv[++i]);
+    } else if (a == "--wheel-torque" && i + 1 < argc) {
+      wheel_torque = std::atof(argv[++i]);
+      if (!(wheel_torque > 0.0)) {
+        std::cerr << "climb_cliff: --wheel-torque must be > 0 N m, got '" << argv[i] << "'\n";
+        return 2;
+      }
     } else if (a == "--json") {
       json = true;
     } else {
       std::cerr << "climb_cliff: unknown option '" << a
-                << "'\nusage: climb_cliff [--goal M] [--seed N] [--json]\n";
+                << "'\nusage: climb_cliff [--goal M] [--seed N] [--wheel-torque NM] [--json]\n";
       return 2;
     }
   }
@@ -69,7 +80,8 @@ int main(int argc, char** argv) {
               << "\n";
     return 2;
   }
-  const planner::Scenario s = planner::defaultScenario();
+  planner::Scenario s = planner::defaultScenario();
+  if (wheel_torque > 0.0) s.robot.wheels.torque_max = wheel_torque;
   std::vector<Phase> phases;
   const Clock total;
 
