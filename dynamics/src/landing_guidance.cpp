@@ -79,23 +79,18 @@ std::size_t LandingGuidance::sampleAt(double t) const {
   return std::min(i, samples_.size() - 2);
 }
 
-Eigen::Vector3d LandingGuidance::position(double t) const {
-  if (samples_.size() < 2) return samples_.front().p;
+Eigen::Vector3d LandingGuidance::interpolate(double t, bool velocity) const {
+  if (samples_.size() < 2) return velocity ? samples_.front().v : samples_.front().p;
   const Sample& a = samples_[sampleAt(t)];
   const Sample& b = samples_[sampleAt(t) + 1];
   const double h = b.t - a.t;
   const double u = h > 0.0 ? std::clamp((t - a.t) / h, 0.0, 1.0) : 1.0;
-  return hermite(a.p, a.v, b.p, b.v, h, u);
+  return velocity ? hermite(a.v, a.a, b.v, b.a, h, u) : hermite(a.p, a.v, b.p, b.v, h, u);
 }
 
-Eigen::Vector3d LandingGuidance::velocity(double t) const {
-  if (samples_.size() < 2) return samples_.front().v;
-  const Sample& a = samples_[sampleAt(t)];
-  const Sample& b = samples_[sampleAt(t) + 1];
-  const double h = b.t - a.t;
-  const double u = h > 0.0 ? std::clamp((t - a.t) / h, 0.0, 1.0) : 1.0;
-  return hermite(a.v, a.a, b.v, b.a, h, u);
-}
+Eigen::Vector3d LandingGuidance::position(double t) const { return interpolate(t, false); }
+
+Eigen::Vector3d LandingGuidance::velocity(double t) const { return interpolate(t, true); }
 
 double LandingGuidance::lever(double t) const {
   double g = 0.0;

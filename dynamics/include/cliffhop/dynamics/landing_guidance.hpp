@@ -83,6 +83,9 @@ class LandingGuidance {
     double ta, tb;
   };
   [[nodiscard]] std::size_t sampleAt(double t) const;
+  // Cubic Hermite between the samples around t: the position (from p, v) or the velocity
+  // (from v, a).
+  [[nodiscard]] Eigen::Vector3d interpolate(double t, bool velocity) const;
 
   std::vector<Sample> samples_;
   std::vector<Burn> burns_;
