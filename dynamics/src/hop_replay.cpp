@@ -24,14 +24,11 @@ HopReplay replayHop(const HopSolution& solution, const HopRequest& request,
   profile.reserve(solution.nodes.size());
   for (const HopNode& n : solution.nodes) profile.push_back({n.t, n.thrust_W});
   ThrustFollower follower(std::move(profile), options.mode);
-  Eigen::Vector3d axis0 = follower.initialAxis();
   if (options.guided) {
     follower.guide(LandingGuidance(model, follower.nodes(), request.start_W, s0.mass,
                                    request.target_W, options.guidance));
-    const RobotCommand c0 = follower.command(0, 0.0, s0);
-    if (c0.thrust > 0.0) axis0 = c0.axis_W;
   }
-  s0.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis0);
+  s0.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), follower.takeOffAxis(s0));
 
   Vec x = s0.pack();
   double next_sample = 0.0;

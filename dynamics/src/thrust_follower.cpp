@@ -70,6 +70,12 @@ Eigen::Vector3d ThrustFollower::thrust(std::size_t k, double t) const {
   return (1 - u) * na.thrust_W + u * nb.thrust_W;
 }
 
+Eigen::Vector3d ThrustFollower::takeOffAxis(const RobotState& s) const {
+  if (intervals() == 0) return axis0_;
+  const RobotCommand c = command(0, nodes_.front().t, s);
+  return c.thrust > kOff ? c.axis_W : axis0_;
+}
+
 RobotCommand ThrustFollower::command(std::size_t k, double t, const RobotState& s) const {
   RobotCommand c;
   c.mode = mode_;

@@ -39,10 +39,9 @@ struct Robot {
   Mode mode{Mode::kAnchored};
   RobotState s{};
   std::optional<dynamics::ThrustFollower> follower;
-  std::size_t interval{0};  // of the profile, for the current segment
-  double t0{0.0};           // take-off [s]
-  double t_end{0.0};        // touchdown [s]
-  Eigen::Vector3d takeoff{Eigen::Vector3d::Zero()};
+  std::size_t interval{0};                          // of the profile, for the current segment
+  double t0{0.0};                                   // take-off [s]
+  double t_end{0.0};                                // touchdown [s]
   Eigen::Vector3d aim{Eigen::Vector3d::Zero()};     // where this flight should land
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // the planned site's centre
   Eigen::Vector3d hold_axis{Eigen::Vector3d::UnitZ()};
@@ -442,7 +441,6 @@ void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, do
   b.follower.emplace(std::move(profile));
   b.t0 = t0;
   b.t_end = t0 + b.follower->duration();
-  b.takeoff = b.s.p_W;
   b.target = site;
   b.recovery = recovery;
   b.s.v_W.setZero();
@@ -458,12 +456,8 @@ void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, do
     b.aim = b.s.p_W + (site - solved_from);
   }
   // It turns to the first burn's direction while still gripping.
-  Eigen::Vector3d axis = b.follower->initialAxis();
-  if (b.follower->intervals() > 0) {
-    const dynamics::RobotCommand c0 = b.follower->command(0, 0.0, b.s);
-    if (c0.thrust > 0.0) axis = c0.axis_W;
-  }
-  b.s.q_WB = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);
+  b.s.q_WB =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.follower->takeOffAxis(b.s));
 }
 
 void Climb::touchdown(std::size_t r, double t) {

@@ -40,6 +40,9 @@ class ThrustFollower {
   [[nodiscard]] double duration() const noexcept { return nodes_.empty() ? 0.0 : nodes_.back().t; }
   /// Direction of the first non-zero thrust (+z if none): the robot turns to it before take-off.
   [[nodiscard]] const Eigen::Vector3d& initialAxis() const noexcept { return axis0_; }
+  /// Where a robot at \p s points its thrust axis at take-off: the first command's direction
+  /// (with guidance, corrected for where it actually grips), else \ref initialAxis.
+  [[nodiscard]] Eigen::Vector3d takeOffAxis(const RobotState& s) const;
   /// The interval holding \p t [s]: k with node k at or before t and node k + 1 after it
   /// (clamped to the first and last interval).
   [[nodiscard]] std::size_t interval(double t) const;
