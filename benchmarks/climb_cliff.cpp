@@ -125,14 +125,17 @@ int main(int argc, char** argv) {
     so.sample_interval = 0.0;
     sim = planner::simulateClimb(plan.plan, so);
   }
-  phases.push_back(phase("simulation", t,
-                         sim.succeeded
-                             ? "succeeded"
-                             : "failed at " + formatNumber(sim.height, 4) + " m: " + sim.message));
+  phases.push_back(
+      phase("simulation", t,
+            (sim.succeeded ? std::string("succeeded")
+                           : "failed at " + formatNumber(sim.height, 4) + " m: " + sim.message) +
+                " (" + std::to_string(sim.correction_hops) + " correction hops, " +
+                formatNumber(sim.correction_propellant * 1000.0, 4) + " g)"));
   const Phase all = phase("total", total, "");
   const bool planned = plan.solved;
-  const double plan_wall =
-      phases[0].wall_s + phases[1].wall_s + phases[2].wall_s + phases[3].wall_s;
+  // Plan + optimise: the cliff, the hop table and the plan; the target counts the simulation
+  // (validation) too.
+  const double plan_wall = phases[0].wall_s + phases[1].wall_s + phases[2].wall_s;
 
   if (json) {
     nlohmann::ordered_json j;
@@ -144,10 +147,13 @@ int main(int argc, char** argv) {
     }
     j["total_wall_s"] = all.wall_s;
     j["total_cpu_s"] = all.cpu_s;
+    j["plan_optimise_wall_s"] = plan_wall;
     j["planned"] = planned;
     j["validated"] = sim.succeeded;
     j["height_climbed_m"] = plan.plan.totals.height_climbed;
     j["simulated_height_m"] = sim.height;
+    j["correction_hops"] = sim.correction_hops;
+    j["correction_propellant_kg"] = sim.correction_propellant;
     j["target_s"] = 60.0;
     std::cout << j.dump(2) << "\n";
   } else {
@@ -158,10 +164,13 @@ int main(int argc, char** argv) {
       std::printf("%-12s %9.2f %9.2f  %s\n", p.name.c_str(), p.wall_s, p.cpu_s, p.result.c_str());
     }
     std::printf(
-        "%-12s %9.2f %9.2f  target 60 s on one core: plan + optimise %s (%.1f s), "
-        "validation %s\n",
-        "total", all.wall_s, all.cpu_s, planned && plan_wall <= 60.0 ? "met" : "not met", plan_wall,
-        sim.succeeded ? "met" : "fails (docs/planner.md, \"Not yet\")");
+        "%-12s %9.2f %9.2f  target 60 s on one core for plan + optimise + validate: plan + "
+        "optimise %.1f s, %s; validation %s\n",
+        "total", all.wall_s, all.cpu_s, plan_wall,
+        planned && sim.succeeded && all.wall_s <= 60.0 ? "met"
+        : planned && plan_wall <= 60.0                 ? "within it"
+                                                       : "not met",
+        sim.succeeded ? "succeeds" : "fails (docs/planner.md, \"Not yet\")");
   }
   return planned ? 0 : 3;
 }

@@ -73,6 +73,7 @@ Runner addSimulateCommand(CLI::App& app) {
     std::string html;
     bool json{false};
     bool open_loop{false};
+    bool no_corrections{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -95,12 +96,16 @@ Runner addSimulateCommand(CLI::App& app) {
   sub->add_flag("--open-loop", o->open_loop,
                 "fly each hop's thrust profile as planned from wherever the robot gripped, "
                 "without the landing guidance that corrects it by feedback (misses then add up)");
+  sub->add_flag("--no-corrections", o->no_corrections,
+                "leave a robot that grips more than 0.35 m off its planned site where it is "
+                "(only each robot's last grip is held to that), instead of hopping it back first");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {
     const planner::Plan plan = planner::loadPlan(o->plan_file);
     planner::SimulationOptions so;
     so.guided = !o->open_loop;
+    so.correct_misses = !o->no_corrections;
     for (const std::string& spec : o->fail_grip) {
       so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
     }
@@ -183,6 +188,9 @@ Runner addSimulateCommand(CLI::App& app) {
       j["let_go"] = let_go;
       j["hops_simulated"] = sim.hops_simulated;
       j["recovery_hops"] = sim.recovery_hops;
+      j["correction_hops"] = sim.correction_hops;
+      j["correction_propellant_kg"] = sim.correction_propellant;
+      j["corrections_failed"] = sim.corrections_failed;
       j["integrator_steps"] = sim.steps;
       j["wall_time_s"] = seconds;
       if (!o->csv.empty()) j["csv_file"] = o->csv;
@@ -196,7 +204,9 @@ Runner addSimulateCommand(CLI::App& app) {
       std::cout << "  height " << formatNumber(sim.height, 5) << " m (planned "
                 << formatNumber(sim.planned_height, 5) << "), time " << formatNumber(sim.time, 5)
                 << " s (planned " << formatNumber(sim.planned_time, 5) << "), "
-                << sim.hops_simulated << " hops + " << sim.recovery_hops << " recoveries\n";
+                << sim.hops_simulated << " hops + " << sim.recovery_hops << " recoveries + "
+                << sim.correction_hops << " corrections ("
+                << formatNumber(sim.correction_propellant * 1000.0, 4) << " g)\n";
       std::cout << "  landing error (" << (so.guided ? "guided to each site" : "open-loop")
                 << ") worst " << formatNumber(sim.landing_error_worst * 1000.0, 4) << " mm, mean "
                 << formatNumber(sim.landing_error_mean * 1000.0, 4) << " mm\n";

@@ -187,9 +187,8 @@ void HopCollocation::layout(const HopMesh& mesh) {
 }
 
 double HopCollocation::clearanceRequired(int node) const {
-  // Sphere radius plus the margin, tapered to zero at both ends where the robot touches.
   const double s = static_cast<double>(node) / static_cast<double>(n_nodes_ - 1);
-  return req_.robot.radius() + req_.limits.clearance_margin * 4.0 * s * (1.0 - s);
+  return req_.limits.clearanceRequired(s, req_.robot.radius());
 }
 
 void HopCollocation::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl,

@@ -174,7 +174,7 @@ class Shooting {
       const int idx = 1 + (j * (n - 2)) / std::max(1, opt_.clearance_samples - 1);
       const Point& p = pts[static_cast<std::size_t>(std::clamp(idx, 1, n - 2))];
       const double s = static_cast<double>(idx) / (n - 1);
-      const double required = req_.robot.radius() + req_.limits.clearance_margin * 4 * s * (1 - s);
+      const double required = req_.limits.clearanceRequired(s, req_.robot.radius());
       const double dist = req_.terrain ? req_.terrain->distance(p.p, nullptr) : p.p.y();
       ineq[k++] = (required - dist) / L_;
     }

@@ -29,11 +29,18 @@ constexpr double kSettleSpeed = 0.02;
 constexpr double kSettleAcceleration = 0.5;  // accelerating at less than this times g [-]
 constexpr double kSettleMinTime = 1.0;       // and not before this long after the slip [s]
 constexpr int kMaxSegments = 200000;
-constexpr double kTautOffset = 1e-6;    // taut/slack events at L0 + this [m]
-constexpr int kAimIterations = 5;       // solves of a recovery hop, aiming off by the miss
-constexpr double kAimTolerance = 0.01;  // a recovery hop that lands this close is good [m]
+constexpr double kTautOffset = 1e-6;       // taut/slack events at L0 + this [m]
+constexpr int kAimIterations = 5;          // solves of a recovery hop, aiming off by the miss
+constexpr double kAimTolerance = 0.01;     // a recovery hop that lands this close is good [m]
+constexpr int kCorrections = 3;            // correction hops of one landing at most
+constexpr double kCorrectionAim = 0.05;    // a correction hop that lands this close is good [m]
+constexpr int kCorrectionIterations = 60;  // Ipopt iterations of one solve of a correction hop
+constexpr double kContactSlack = 0.01;     // a hop back may graze the rock at its ends by [m]
 
 enum class Mode { kAnchored, kFlying, kFalling };
+// What a flight is: a hop of the plan, the hop back after a failed grip, or the hop back to the
+// planned site after a landing too far off it.
+enum class Flight { kPlanned, kRecovery, kCorrection };
 
 struct Robot {
   Mode mode{Mode::kAnchored};
@@ -47,9 +54,10 @@ struct Robot {
   Eigen::Vector3d hold_axis{Eigen::Vector3d::UnitZ()};
   int hops{0};            // hops of this robot begun (plan order)
   bool fail_next{false};  // this flight's grip fails
-  bool recovery{false};   // this flight is a recovery hop
-  long site{-1};          // the grip site it holds or flies to (-1: none named)
+  Flight flight{Flight::kPlanned};
+  long site{-1};  // the grip site it holds or flies to (-1: none named)
   double fall_time{0.0};
+  std::size_t plan_hop{0};  // the hop of the plan it flies or last flew (1-based; 0: none)
 };
 
 enum class Kind { kLetGo, kTaut, kStop, kSettle };
@@ -174,14 +182,38 @@ class Climb {
   }
   // Robot r takes off at t0 on \p profile, solved from \p solved_from to \p site.
   void takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, double t0,
-               const Eigen::Vector3d& solved_from, const Eigen::Vector3d& site, bool recovery);
+               const Eigen::Vector3d& solved_from, const Eigen::Vector3d& site, Flight flight);
   void touchdown(std::size_t r, double t);
   bool fly(const std::vector<std::size_t>& group);
+  // A profile that takes robot r from where it is (at rest) back to its planned site, solved by
+  // the hop optimiser and aimed off by the miss of trial flights; empty (and \p why) when none.
+  std::vector<dynamics::ThrustNode> hopBack(std::size_t r, Flight flight, double aim,
+                                            std::string& why);
   bool hangAndRecover(double& delay);
+  bool correct(const std::vector<std::size_t>& group, double& delay);
   void fell(double t, const std::string& why) {
     out_.succeeded = false;
-    out_.message = why;
+    const std::string flying = inFlight();
+    out_.message = why + (flying.empty() ? first_let_go_ : flying);
     out_.time = t;
+  }
+  // What was in flight when the climb ended: "; in flight: robot 4 on hop 701 of the plan
+  // (nlopt-slsqp), 2.56 m from its site".
+  [[nodiscard]] std::string inFlight() const {
+    std::string s;
+    for (std::size_t r = 0; r < robots_.size(); ++r) {
+      const Robot& b = robots_[r];
+      if (b.mode != Mode::kFlying) continue;
+      s += (s.empty() ? "; in flight: robot " : ", robot ") + std::to_string(r + 1) + " on ";
+      if (b.flight == Flight::kPlanned && b.plan_hop > 0) {
+        s += "hop " + std::to_string(b.plan_hop) + " of the plan (" +
+             plan_.hops[b.plan_hop - 1].solver + ")";
+      } else {
+        s += b.flight == Flight::kRecovery ? "a recovery hop" : "a correction hop";
+      }
+      s += ", " + formatNumber((b.s.p_W - b.target).norm(), 3) + " m from its site";
+    }
+    return s;
   }
 
   // The state of the climb, to fly a trial and go back.
@@ -191,9 +223,11 @@ class Climb {
     std::size_t landings;
     ClimbSimulation out;
     dynamics::FormationTethers tethers;
+    std::string first_let_go;
   };
   [[nodiscard]] Snapshot snapshot() const {
-    return {robots_, t_, next_sample_, min_util_inv_, landing_sum_, landings_, out_, tethers_};
+    return {robots_,   t_,   next_sample_, min_util_inv_, landing_sum_,
+            landings_, out_, tethers_,     first_let_go_};
   }
   void restore(const Snapshot& s) {
     cache_valid_ = false;
@@ -205,6 +239,7 @@ class Climb {
     landings_ = s.landings;
     out_ = s.out;
     tethers_ = s.tethers;
+    first_let_go_ = s.first_let_go;
   }
 
   const Plan& plan_;
@@ -227,6 +262,7 @@ class Climb {
   double landing_sum_{0.0};
   std::size_t landings_{0};
   ClimbSimulation out_;
+  std::string first_let_go_;  // the first anchor that let go, and what flew then
 };
 
 void Climb::measure(double /*t*/, const State& x) {
@@ -264,6 +300,10 @@ void Climb::sample(double t, const State& x) {
 }
 
 bool Climb::letGo(std::size_t r, double t) {
+  if (first_let_go_.empty()) {
+    first_let_go_ = "; it began when robot " + std::to_string(r + 1) +
+                    "'s anchor let go at t = " + formatNumber(t, 5) + " s" + inFlight();
+  }
   cache_valid_ = false;
   Robot& b = robots_[r];
   b.mode = Mode::kFalling;
@@ -434,7 +474,7 @@ Outcome Climb::advance(double t_end, bool hang) {
 
 void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, double t0,
                     const Eigen::Vector3d& solved_from, const Eigen::Vector3d& site,
-                    bool recovery) {
+                    Flight flight) {
   cache_valid_ = false;
   Robot& b = robots_[r];
   b.mode = Mode::kFlying;
@@ -442,7 +482,7 @@ void Climb::takeOff(std::size_t r, std::vector<dynamics::ThrustNode> profile, do
   b.t0 = t0;
   b.t_end = t0 + b.follower->duration();
   b.target = site;
-  b.recovery = recovery;
+  b.flight = flight;
   b.s.v_W.setZero();
   b.s.w_B.setZero();
   if (o_.guided) {
@@ -467,7 +507,7 @@ void Climb::touchdown(std::size_t r, double t) {
   out_.landing_error_worst = std::max(out_.landing_error_worst, err);
   landing_sum_ += err;
   ++landings_;
-  if (!b.recovery) out_.landing_errors.push_back(err);
+  if (b.flight == Flight::kPlanned) out_.landing_errors.push_back(err);
   if (b.fail_next) {
     b.fail_next = false;
     b.mode = Mode::kFalling;
@@ -486,7 +526,7 @@ void Climb::touchdown(std::size_t r, double t) {
   b.s.v_W.setZero();
   b.s.w_B.setZero();
   out_.max_site_offset = std::max(out_.max_site_offset, (b.s.p_W - b.target).norm());
-  if (b.recovery) {
+  if (b.flight == Flight::kRecovery) {
     for (auto& ev : out_.failed_grips) {
       if (ev.robot == static_cast<int>(r + 1) && !ev.recovered) {
         ev.recovered = true;
@@ -524,6 +564,93 @@ bool Climb::fly(const std::vector<std::size_t>& group) {
   }
 }
 
+// Solve the hop back with the optimiser, which knows nothing of the tethers; fly it (on a copy
+// of the climb); aim off by the miss and solve again, until it lands within \p aim [m].
+std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, double aim,
+                                                 std::string& why) {
+  Robot& b = robots_[r];
+  dynamics::HopRequest req;
+  req.robot = plan_.scenario.robot;
+  req.mass = b.s.mass;
+  req.gravity = model_.gravity();
+  req.limits.touchdown_speed_max = plan_.scenario.microspines.touchdown_speed_max;
+  req.start_W = b.s.p_W;
+  req.target_W = b.target;
+  if (o_.sites) {
+    req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
+    // It starts where it is, which may overlap the rock's model (a touchdown is the end of a
+    // profile, not a contact): by that much and a centimetre more at its ends.
+    const double overlap = req.robot.radius() - req.terrain->distance(req.start_W, nullptr);
+    req.limits.contact_allowance = std::max(0.0, overlap) + kContactSlack;
+  }
+  // A correction is optional: an Ipopt solve that stalls is given up where the planner's exact
+  // hops give up (kCorrectionIterations), the robot staying where it gripped.
+  dynamics::HopOptimizerOptions options;
+  if (flight == Flight::kCorrection) options.ipopt.max_iterations = kCorrectionIterations;
+  const Eigen::Vector3d site = b.target;
+  std::vector<dynamics::ThrustNode> profile;
+  double best = std::numeric_limits<double>::infinity();
+  for (int attempt = 0; attempt < kAimIterations; ++attempt) {
+    const dynamics::HopSolution hop = dynamics::optimizeHop(req, options);
+    if (hop.status != dynamics::HopStatus::kOptimal) {
+      if (profile.empty()) why = hop.reason;
+      break;
+    }
+    std::vector<dynamics::ThrustNode> trial;
+    for (const auto& n : hop.nodes) trial.push_back({n.t, n.thrust_W});
+    const Snapshot saved = snapshot();
+    takeOff(r, trial, t_, b.s.p_W, site, flight);
+    bool flew = fly({r});
+    // A correction is optional: one that makes an anchor let go is not flown.
+    if (flight == Flight::kCorrection && out_.let_go.size() > saved.out.let_go.size()) {
+      flew = false;
+    }
+    const Eigen::Vector3d miss = robots_[r].s.p_W - site;
+    restore(saved);
+    if (!flew) {
+      // A recovery that falls is the honest end of the climb; a correction that would make an
+      // anchor let go is not flown (the robot stays where it gripped).
+      if (profile.empty() && flight == Flight::kRecovery) profile = std::move(trial);
+      if (profile.empty()) why = "an anchor lets go while it flies";
+      break;
+    }
+    if (miss.norm() < best) {
+      best = miss.norm();
+      profile = std::move(trial);
+    }
+    if (miss.norm() < aim) break;
+    req.target_W -= miss;
+  }
+  return profile;
+}
+
+// The robots of \p group that gripped more than the site tolerance off their planned sites hop
+// back to them (at most kCorrections tries each), before the climb goes on.
+bool Climb::correct(const std::vector<std::size_t>& group, double& delay) {
+  if (!o_.correct_misses) return true;
+  for (std::size_t r : group) {
+    Robot& b = robots_[r];
+    for (int k = 0; k < kCorrections; ++k) {
+      if (b.mode != Mode::kAnchored || (b.s.p_W - b.target).norm() <= o_.site_tolerance) break;
+      std::string why;
+      std::vector<dynamics::ThrustNode> profile =
+          hopBack(r, Flight::kCorrection, kCorrectionAim, why);
+      if (profile.empty()) {
+        ++out_.corrections_failed;
+        break;
+      }
+      const double m0 = b.s.mass;
+      const double t_hop = t_;
+      takeOff(r, std::move(profile), t_, b.s.p_W, b.target, Flight::kCorrection);
+      ++out_.correction_hops;
+      if (!fly({r}) || !hangAndRecover(delay)) return false;
+      out_.correction_propellant += m0 - b.s.mass;
+      delay += t_ - t_hop;
+    }
+  }
+  return true;
+}
+
 // The robots that failed to grip hang until at rest, then hop back to their sites.
 bool Climb::hangAndRecover(double& delay) {
   for (;;) {
@@ -551,48 +678,15 @@ bool Climb::hangAndRecover(double& delay) {
         ev.recovery_start = t_;
       }
     }
-    // Solve the hop back with the optimiser, which knows nothing of the tethers; fly it (on a
-    // copy of the climb); aim off by the miss and solve again, until it lands within 1 cm.
-    dynamics::HopRequest req;
-    req.robot = plan_.scenario.robot;
-    req.mass = b.s.mass;
-    req.gravity = model_.gravity();
-    req.limits.touchdown_speed_max = plan_.scenario.microspines.touchdown_speed_max;
-    req.start_W = b.s.p_W;
-    req.target_W = b.target;
-    if (o_.sites) req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
-    const Eigen::Vector3d site = b.target;
-    std::vector<dynamics::ThrustNode> profile;
-    double best = std::numeric_limits<double>::infinity();
-    for (int attempt = 0; attempt < kAimIterations; ++attempt) {
-      const dynamics::HopSolution hop = dynamics::optimizeHop(req);
-      if (hop.status != dynamics::HopStatus::kOptimal) {
-        if (!profile.empty()) break;
-        fell(t_, "robot " + std::to_string(r + 1) +
-                     " cannot hop back from where it hangs: " + hop.reason);
-        return false;
-      }
-      std::vector<dynamics::ThrustNode> trial;
-      for (const auto& n : hop.nodes) trial.push_back({n.t, n.thrust_W});
-      const Snapshot saved = snapshot();
-      takeOff(r, trial, t_, b.s.p_W, site, true);
-      const bool flew = fly({r});
-      const Eigen::Vector3d miss = robots_[r].s.p_W - site;
-      restore(saved);
-      if (!flew) {
-        if (profile.empty()) profile = std::move(trial);
-        break;
-      }
-      if (miss.norm() < best) {
-        best = miss.norm();
-        profile = std::move(trial);
-      }
-      if (miss.norm() < kAimTolerance) break;
-      req.target_W -= miss;
+    std::string why;
+    std::vector<dynamics::ThrustNode> profile = hopBack(r, Flight::kRecovery, kAimTolerance, why);
+    if (profile.empty()) {
+      fell(t_, "robot " + std::to_string(r + 1) + " cannot hop back from where it hangs: " + why);
+      return false;
     }
     const double m0 = b.s.mass;
     const double t_hop = t_;
-    takeOff(r, std::move(profile), t_, b.s.p_W, site, true);
+    takeOff(r, std::move(profile), t_, b.s.p_W, b.target, Flight::kRecovery);
     ++out_.recovery_hops;
     if (!fly({r})) return false;
     for (auto& ev : out_.failed_grips) {
@@ -627,6 +721,7 @@ ClimbSimulation Climb::run() {
       const PlannedHop& h = plan_.hops[k];
       const auto r = static_cast<std::size_t>(h.robot - 1);
       Robot& b = robots_[r];
+      b.plan_hop = k + 1;
       ++b.hops;
       for (const FailGrip& f : o_.fail_grips) {
         if (static_cast<std::size_t>(f.robot - 1) == r && f.hop == b.hops) b.fail_next = true;
@@ -637,14 +732,14 @@ ClimbSimulation Climb::run() {
         ok = false;
         break;
       }
-      takeOff(r, std::move(profile), start + delay, h.from_W, h.to_W, false);
+      takeOff(r, std::move(profile), start + delay, h.from_W, h.to_W, Flight::kPlanned);
       b.site = h.to_site;
       group.push_back(r);
       ++k;
     }
     if (!ok) break;
     out_.hops_simulated += group.size();
-    if (!fly(group) || !hangAndRecover(delay)) ok = false;
+    if (!fly(group) || !hangAndRecover(delay) || !correct(group, delay)) ok = false;
     if (o_.progress) o_.progress(t_, out_.hops_simulated);
   }
   out_.extra_time = delay;

@@ -388,6 +388,24 @@ assert d["succeeded"] and not d["guided"], d
 assert all(abs(u - p) < 1e-6 * p for u, p in zip(d["propellant_used_kg"], d["propellant_planned_kg"])), d
 assert d["landing_error_m"] > 0.05, d
 PY
+# The last hop's thrust turned 20 degrees about the wall's normal, flown open-loop: the robot
+# grips decimetres off its site; without corrections the climb ends off it (exit 3), with them
+# it hops back (a correction hop, its propellant counted).
+python3 - "$tmp/sim-plan.json" "$tmp/turned-plan.json" <<'PY'
+import json, math, sys
+p = json.load(open(sys.argv[1]))
+c, s = math.cos(math.radians(20)), math.sin(math.radians(20))
+for n in p["hops"][-1]["thrust_profile"]:
+    x, y, z = n["thrust_n"]
+    n["thrust_n"] = [c * x + s * z, y, -s * x + c * z]
+json.dump(p, open(sys.argv[2], "w"))
+PY
+check "simulate --no-corrections ends off its site (exit 3)" run 3 simulate "$tmp/turned-plan.json" --open-loop --no-corrections --json
+check "simulate --no-corrections says which robot" python3 -c "import json; d=json.load(open('$tmp/out')); assert not d['succeeded'] and ' ends ' in d['reason'] and d['correction_hops'] == 0, d"
+check "simulate corrects a landing off its site" run 0 simulate "$tmp/turned-plan.json" --open-loop --json
+check "simulate correction counted" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['correction_hops'] >= 1 and d['correction_propellant_kg'] > 0 and d['corrections_failed'] == 0, d"
+check "simulate --help names --no-corrections" run 0 simulate --help
+check "simulate --help text" has "--no-corrections" "$tmp/out"
 check "simulate csv header" has "t_s,r1_x_m,r1_y_m,r1_z_m" "$tmp/sim.csv"
 check "simulate csv centre" has "centre_z_m" "$tmp/sim.csv"
 check "simulate summary" run 0 simulate "$tmp/sim-plan.json"

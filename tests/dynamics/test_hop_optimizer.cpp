@@ -143,6 +143,44 @@ TEST(HopOptimizer, IpoptOptionsOfOneSolveDoNotReachTheNext) {
   EXPECT_DOUBLE_EQ(after.propellant, before.propellant);
 }
 
+TEST(HopOptimizer, AStartOverlappingTheRockIsEasedByTheContactAllowance) {
+  // A wall y = 0 given as terrain, and a hop 1 m up that starts with the sphere 3 cm into it
+  // (where a robot that landed off its site may be): every node next to the start must clear
+  // the rock by the full radius, so the optimiser has to get it out first, from rest.
+  HopRequest req = straightUp(1.0);
+  const double r = req.robot.radius();
+  req.start_W.y() = r - 0.03;
+  req.terrain = ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+    if (grad) *grad = Eigen::Vector3d::UnitY();
+    return p.y();
+  }};
+  const HopSolution strict = optimizeHop(req);
+  ASSERT_EQ(strict.status, HopStatus::kOptimal) << strict.reason;
+  // Allowed 4 cm at its ends, tapering to none mid-flight: each node keeps the tapered
+  // clearance, mid-flight the sphere is off the rock, and the looser hop costs no more.
+  req.limits.contact_allowance = 0.04;
+  EXPECT_DOUBLE_EQ(req.limits.clearanceRequired(0.0, r), r - 0.04);
+  EXPECT_DOUBLE_EQ(req.limits.clearanceRequired(0.5, r), r);
+  const HopSolution hop = optimizeHop(req);
+  ASSERT_EQ(hop.status, HopStatus::kOptimal) << hop.reason;
+  const auto n = hop.nodes.size();
+  ASSERT_GT(n, 4u);
+  for (std::size_t j = 1; j + 1 < n; ++j) {
+    const double s = static_cast<double>(j) / static_cast<double>(n - 1);
+    EXPECT_GE(hop.nodes[j].p_W.y(), req.limits.clearanceRequired(s, r) - 1e-6) << j;
+  }
+  EXPECT_GE(hop.nodes[n / 2].p_W.y(), r - 1e-6);
+  EXPECT_NEAR((hop.nodes.back().p_W - req.target_W).norm(), 0.0, 1e-6);
+  // Strict, it first works the sphere out of the rock in a long, dear hop (9.2 g, 3.0 s);
+  // eased, 5.6 g in 1.9 s, still more than the burn-coast hop of 1 m straight up from the
+  // wall (4.4 g, 1.3 s): it has 3 cm to come out by the time the allowance has tapered off.
+  const auto ref = burnCoastForRise(req.robot.mass, req.robot.thruster.thrust_max,
+                                    req.robot.thruster.isp, 3.71, 1.0);
+  ASSERT_TRUE(ref);
+  EXPECT_LT(hop.propellant, 0.75 * strict.propellant);
+  EXPECT_GT(hop.propellant, ref->propellant);
+}
+
 TEST(HopOptimizer, ThrustToWeightOfOneIsInfeasibleAndSaysSo) {
   HopRequest req = straightUp(1.0);
   req.robot.thruster.thrust_max = req.robot.mass * 3.71;

@@ -5,6 +5,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
@@ -156,6 +157,46 @@ TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
   EXPECT_NEAR(sim.propellant_used[1], plain.propellant_used[1], 1e-3 * plain.propellant_used[1]);
   EXPECT_GT(sim.time, plain.time + 1.0);
   EXPECT_NEAR(sim.time - plain.time, sim.extra_time, 1e-6);
+}
+
+TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
+  // The plan's last hop with its thrust turned 20 degrees about the wall's normal, flown
+  // open-loop (no guidance to correct it): the robot lands decimetres to the side of its site.
+  Plan plan = shortPlan();
+  PlannedHop& last = plan.hops.back();
+  const Eigen::AngleAxisd turn(20.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
+  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  const auto r = static_cast<std::size_t>(last.robot - 1);
+  SimulationOptions o;
+  o.guided = false;
+  o.sample_interval = 0.0;
+  o.correct_misses = false;
+  const ClimbSimulation left = simulateClimb(plan, o);
+  EXPECT_FALSE(left.succeeded);
+  EXPECT_THAT(left.message, HasSubstr("robot " + std::to_string(r + 1) + " ends"));
+  EXPECT_GT(left.max_site_offset, o.site_tolerance);
+  EXPECT_EQ(left.correction_hops, 0u);
+
+  // Corrected: it hops back from where it gripped (Ipopt from rest there, aimed by trial
+  // flights) and ends within 5 cm of its site; the hop back is counted, in propellant and time.
+  o.correct_misses = true;
+  const ClimbSimulation sim = simulateClimb(plan, o);
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  EXPECT_GE(sim.correction_hops, 1u);
+  EXPECT_EQ(sim.corrections_failed, 0u);
+  EXPECT_EQ(sim.hops_simulated, plan.hops.size());
+  EXPECT_GT(sim.correction_propellant, 0.0);
+  EXPECT_NEAR(sim.propellant_used[r], left.propellant_used[r] + sim.correction_propellant, 1e-6);
+  EXPECT_GT(sim.time, left.time);
+  // Only the corrected robot burns more.
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (k != r) {
+      EXPECT_NEAR(sim.propellant_used[k], left.propellant_used[k], 1e-9) << k + 1;
+    }
+  }
+  // The correction is not a planned hop: the landing errors are the plan's hops' only.
+  EXPECT_EQ(sim.landing_errors.size(), plan.hops.size());
+  EXPECT_NEAR(sim.landing_errors.back(), left.landing_errors.back(), 1e-9);
 }
 
 TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {

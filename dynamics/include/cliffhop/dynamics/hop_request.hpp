@@ -33,12 +33,26 @@ struct HopLimits {
   /// Extra clearance of the sphere's surface from the terrain in mid-flight [m]; it tapers to
   /// zero at both ends, where the robot touches the wall.
   double clearance_margin{0.0};
+  /// How far the sphere may overlap the terrain's model near its ends [m]: this much at
+  /// take-off and touchdown, (1 - 4s(1-s))^2 of it at fraction s of the hop, none in
+  /// mid-flight. For a hop that starts where the robot happens to be (a correction, a
+  /// recovery), which may overlap the rock's model: without it the hop must first work the
+  /// sphere out of the rock from rest, a long and dear hop where Ipopt finds one at all.
+  double contact_allowance{0.0};
   /// Constrain the direction of arrival: the angle between the arrival velocity and the wall
   /// must lie in [approach_min_deg, approach_max_deg] (spine engagement; off when empty).
   std::optional<double> approach_min_deg{};
   std::optional<double> approach_max_deg{};
   double flight_time_min{0.05};   ///< shortest hop considered [s]
   double flight_time_max{600.0};  ///< longest hop considered [s]
+
+  /// Least distance of the sphere's centre from the terrain at fraction \p s of the hop
+  /// (0 take-off, 1 touchdown) for a sphere of \p radius [m]: the radius, plus the margin
+  /// (tapered to zero at the ends), less the contact allowance (tapered to zero mid-flight).
+  [[nodiscard]] double clearanceRequired(double s, double radius) const {
+    const double bump = 4.0 * s * (1.0 - s);
+    return radius + clearance_margin * bump - contact_allowance * (1.0 - bump) * (1.0 - bump);
+  }
 
   /// The downward speed at touchdown that is required [m/s].
   [[nodiscard]] double descentSpeedMin() const {

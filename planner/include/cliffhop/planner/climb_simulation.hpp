@@ -22,7 +22,9 @@
 /// turning point of its swing, which the tethers' axial dampers hardly damp. It hops from there
 /// back to its planned site, the recovery hop solved by the hop optimiser (Ipopt) from rest at
 /// that point (its residual speed, < 2 cm/s, is set to zero: it is the spines' last drag); the rest
-/// of the plan follows, delayed by the time lost.
+/// of the plan follows, delayed by the time lost. A robot that grips more than the site
+/// tolerance off its planned site hops back to it the same way, a *correction*
+/// (SimulationOptions::correct_misses), unless its trial flight makes an anchor let go.
 ///
 /// Frame W of the wall: x along the wall, z up, y out of the wall.
 
@@ -77,6 +79,11 @@ struct SimulationOptions {
   /// is the nominal, corrected by feedback on the robot's state. Open-loop (false), each
   /// profile is flown as planned from wherever the robot gripped, and the misses add up.
   bool guided{true};
+  /// A robot that grips more than site_tolerance off its planned site hops back to it (a
+  /// correction hop, solved and aimed as a recovery hop is, at most 3 tries) before the climb
+  /// goes on, as an operator would have it do; its propellant and time are counted. False: it
+  /// stays where it gripped, and only the last grip of each robot is held to the tolerance.
+  bool correct_misses{true};
   dynamics::GuidanceOptions guidance{};  ///< gains of the guidance when guided
   SimulationProgress progress{};
 };
@@ -138,6 +145,12 @@ struct ClimbSimulation {
   double extra_time{0.0};            ///< time lost to failed grips [s]
   std::size_t hops_simulated{0};     ///< planned hops flown (recoveries not counted)
   std::size_t recovery_hops{0};
+  /// Hops back to a planned site after a landing more than the site tolerance off it
+  /// (SimulationOptions::correct_misses), their propellant [kg] (not in extra_propellant),
+  /// and landings off by more than the tolerance that no correction hop could be solved for.
+  std::size_t correction_hops{0};
+  double correction_propellant{0.0};
+  std::size_t corrections_failed{0};
   std::int64_t steps{0};     ///< accepted integrator steps
   std::int64_t segments{0};  ///< integrations between events (restarts)
   std::vector<SimulationSample> samples;
