@@ -643,9 +643,10 @@ bool Climb::correct(const std::vector<std::size_t>& group, double& delay) {
       const double t_hop = t_;
       takeOff(r, std::move(profile), t_, b.s.p_W, b.target, Flight::kCorrection);
       ++out_.correction_hops;
-      if (!fly({r}) || !hangAndRecover(delay)) return false;
+      if (!fly({r})) return false;
       out_.correction_propellant += m0 - b.s.mass;
       delay += t_ - t_hop;
+      if (!hangAndRecover(delay)) return false;  // an anchor that let go meanwhile
     }
   }
   return true;

@@ -188,6 +188,7 @@ TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   EXPECT_GT(sim.correction_propellant, 0.0);
   EXPECT_NEAR(sim.propellant_used[r], left.propellant_used[r] + sim.correction_propellant, 1e-6);
   EXPECT_GT(sim.time, left.time);
+  EXPECT_NEAR(sim.time - left.time, sim.extra_time, 1e-9);  // the hop back's flight
   // Only the corrected robot burns more.
   for (std::size_t k = 0; k < 4; ++k) {
     if (k != r) {

@@ -142,7 +142,7 @@ struct ClimbSimulation {
   std::vector<int> let_go;           ///< robots whose anchors let go, in order
   std::vector<double> let_go_times;  ///< when [s]
   double extra_propellant{0.0};      ///< propellant of the recovery hops [kg]
-  double extra_time{0.0};            ///< time lost to failed grips [s]
+  double extra_time{0.0};            ///< time lost to failed grips and corrections [s]
   std::size_t hops_simulated{0};     ///< planned hops flown (recoveries not counted)
   std::size_t recovery_hops{0};
   /// Hops back to a planned site after a landing more than the site tolerance off it
