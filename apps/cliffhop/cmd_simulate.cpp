@@ -97,8 +97,10 @@ Runner addSimulateCommand(CLI::App& app) {
                 "fly each hop's thrust profile as planned from wherever the robot gripped, "
                 "without the landing guidance that corrects it by feedback (misses then add up)");
   sub->add_flag("--no-corrections", o->no_corrections,
-                "leave a robot that grips more than 0.35 m off its planned site where it is "
-                "(only each robot's last grip is held to that), instead of hopping it back first");
+                "leave a robot that grips more than " +
+                    formatNumber(planner::SimulationOptions{}.site_tolerance, 3) +
+                    " m off its planned site where it is (only each robot's last grip is held to "
+                    "that), instead of hopping it back first");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {

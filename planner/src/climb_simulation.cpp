@@ -13,6 +13,7 @@
 #include "cliffhop/dynamics/robot_model.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
 #include "cliffhop/dynamics/thrust_follower.hpp"
+#include "cliffhop/planner/exact_hop.hpp"
 
 namespace cliffhop::planner {
 
@@ -29,13 +30,12 @@ constexpr double kSettleSpeed = 0.02;
 constexpr double kSettleAcceleration = 0.5;  // accelerating at less than this times g [-]
 constexpr double kSettleMinTime = 1.0;       // and not before this long after the slip [s]
 constexpr int kMaxSegments = 200000;
-constexpr double kTautOffset = 1e-6;       // taut/slack events at L0 + this [m]
-constexpr int kAimIterations = 5;          // solves of a recovery hop, aiming off by the miss
-constexpr double kAimTolerance = 0.01;     // a recovery hop that lands this close is good [m]
-constexpr int kCorrections = 3;            // correction hops of one landing at most
-constexpr double kCorrectionAim = 0.05;    // a correction hop that lands this close is good [m]
-constexpr int kCorrectionIterations = 60;  // Ipopt iterations of one solve of a correction hop
-constexpr double kContactSlack = 0.01;     // a hop back may graze the rock at its ends by [m]
+constexpr double kTautOffset = 1e-6;     // taut/slack events at L0 + this [m]
+constexpr int kAimIterations = 5;        // solves of a recovery hop, aiming off by the miss
+constexpr double kAimTolerance = 0.01;   // a recovery hop that lands this close is good [m]
+constexpr int kCorrections = 3;          // correction hops of one landing at most
+constexpr double kCorrectionAim = 0.05;  // a correction hop that lands this close is good [m]
+constexpr double kContactSlack = 0.01;   // a hop back may graze the rock at its ends by [m]
 
 enum class Mode { kAnchored, kFlying, kFalling };
 // What a flight is: a hop of the plan, the hop back after a failed grip, or the hop back to the
@@ -584,9 +584,9 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     req.limits.contact_allowance = std::max(0.0, overlap) + kContactSlack;
   }
   // A correction is optional: an Ipopt solve that stalls is given up where the planner's exact
-  // hops give up (kCorrectionIterations), the robot staying where it gripped.
+  // hops give up, the robot staying where it gripped.
   dynamics::HopOptimizerOptions options;
-  if (flight == Flight::kCorrection) options.ipopt.max_iterations = kCorrectionIterations;
+  if (flight == Flight::kCorrection) options.ipopt.max_iterations = kExactHopIpoptIterations;
   const Eigen::Vector3d site = b.target;
   std::vector<dynamics::ThrustNode> profile;
   double best = std::numeric_limits<double>::infinity();

@@ -7,12 +7,6 @@
 
 namespace cliffhop::planner {
 
-namespace {
-// Iterations of one Ipopt solve of a planned hop: a converging hop takes 3 to 40 about rough
-// rock (measured over the 750 hops of the default cliff's climb), a stalling one hundreds.
-constexpr int kIpoptIterations = 60;
-}  // namespace
-
 std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
                                         std::uint32_t from, std::uint32_t to, double mass,
                                         double start_time, std::string& why) {
@@ -25,10 +19,10 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   req.start_W = sites.robotCentre(from, r);
   req.target_W = sites.robotCentre(to, r);
   req.terrain = sites.clearance();
-  // A hop that Ipopt has not solved in kIpoptIterations is one it stalls on (about rough
+  // A hop that Ipopt has not solved in kExactHopIpoptIterations is one it stalls on (about rough
   // rock); the shooting below then answers in milliseconds.
   dynamics::HopOptimizerOptions options;
-  options.ipopt.max_iterations = kIpoptIterations;
+  options.ipopt.max_iterations = kExactHopIpoptIterations;
   dynamics::HopSolution hop = dynamics::optimizeHop(req, options);
   if (hop.status == dynamics::HopStatus::kNotConverged ||
       hop.status == dynamics::HopStatus::kInfeasible) {

@@ -14,6 +14,11 @@
 
 namespace cliffhop::planner {
 
+/// Iterations of one Ipopt solve of a hop between sites: a converging hop takes 3 to 40 about
+/// rough rock (measured over the 750 hops of the default cliff's climb), a stalling one
+/// hundreds. The simulation's correction hops give up at the same count.
+constexpr int kExactHopIpoptIterations = 60;
+
 /// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
 /// [kg], starting at \p start_time [s]. Nothing, with \p why set, when the hop cannot be made
 /// or needs more propellant than the robot has left.
