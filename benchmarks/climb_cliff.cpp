@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
       phase("simulation", t,
             (sim.succeeded ? std::string("succeeded")
                            : "failed at " + formatNumber(sim.height, 4) + " m: " + sim.message) +
-                " (" + std::to_string(sim.correction_hops) + " correction hops, " +
+                " (" + std::to_string(sim.replanned_hops) + " hops re-solved before take-off, " +
+                std::to_string(sim.correction_hops) + " correction hops, " +
                 formatNumber(sim.correction_propellant * 1000.0, 4) + " g)"));
   const Phase all = phase("total", total, "");
   const bool planned = plan.solved;
@@ -154,6 +155,7 @@ int main(int argc, char** argv) {
     j["simulated_height_m"] = sim.height;
     j["correction_hops"] = sim.correction_hops;
     j["correction_propellant_kg"] = sim.correction_propellant;
+    j["replanned_hops"] = sim.replanned_hops;
     j["target_s"] = 60.0;
     std::cout << j.dump(2) << "\n";
   } else {

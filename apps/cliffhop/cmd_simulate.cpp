@@ -74,6 +74,7 @@ Runner addSimulateCommand(CLI::App& app) {
     bool json{false};
     bool open_loop{false};
     bool no_corrections{false};
+    bool no_replan{false};
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -101,6 +102,12 @@ Runner addSimulateCommand(CLI::App& app) {
                     formatNumber(planner::SimulationOptions{}.site_tolerance, 3) +
                     " m off its planned site where it is (only each robot's last grip is held to "
                     "that), instead of hopping it back first");
+  sub->add_flag("--no-replan", o->no_replan,
+                "fly every hop on its planned profile, instead of re-solving before take-off, "
+                "from where the robot grips, a hop whose planned profile would land more than " +
+                    formatNumber(planner::SimulationOptions{}.site_tolerance, 3) +
+                    " m off its site or make an anchor let go (the robot's own planner knowing the "
+                    "formation's state)");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {
@@ -108,6 +115,7 @@ Runner addSimulateCommand(CLI::App& app) {
     planner::SimulationOptions so;
     so.guided = !o->open_loop;
     so.correct_misses = !o->no_corrections;
+    so.replan_misses = !o->no_replan;
     for (const std::string& spec : o->fail_grip) {
       so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
     }
@@ -193,6 +201,8 @@ Runner addSimulateCommand(CLI::App& app) {
       j["correction_hops"] = sim.correction_hops;
       j["correction_propellant_kg"] = sim.correction_propellant;
       j["corrections_failed"] = sim.corrections_failed;
+      j["replanned_hops"] = sim.replanned_hops;
+      j["replans_failed"] = sim.replans_failed;
       j["integrator_steps"] = sim.steps;
       j["wall_time_s"] = seconds;
       if (!o->csv.empty()) j["csv_file"] = o->csv;
@@ -206,7 +216,8 @@ Runner addSimulateCommand(CLI::App& app) {
       std::cout << "  height " << formatNumber(sim.height, 5) << " m (planned "
                 << formatNumber(sim.planned_height, 5) << "), time " << formatNumber(sim.time, 5)
                 << " s (planned " << formatNumber(sim.planned_time, 5) << "), "
-                << sim.hops_simulated << " hops + " << sim.recovery_hops << " recoveries + "
+                << sim.hops_simulated << " hops (" << sim.replanned_hops
+                << " re-solved before take-off) + " << sim.recovery_hops << " recoveries + "
                 << sim.correction_hops << " corrections ("
                 << formatNumber(sim.correction_propellant * 1000.0, 4) << " g)\n";
       std::cout << "  landing error (" << (so.guided ? "guided to each site" : "open-loop")

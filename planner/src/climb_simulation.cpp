@@ -38,9 +38,11 @@ constexpr double kCorrectionAim = 0.05;  // a correction hop that lands this clo
 constexpr double kContactSlack = 0.01;   // a hop back may graze the rock at its ends by [m]
 
 enum class Mode { kAnchored, kFlying, kFalling };
-// What a flight is: a hop of the plan, the hop back after a failed grip, or the hop back to the
-// planned site after a landing too far off it.
-enum class Flight { kPlanned, kRecovery, kCorrection };
+// What a flight is: a hop of the plan, a hop of the plan re-solved before take-off from where the
+// robot is (its planned profile would miss or make an anchor let go), the hop back after a failed
+// grip, or the hop back to the planned site after a landing too far off it.
+enum class Flight { kPlanned, kReplanned, kRecovery, kCorrection };
+constexpr bool isPlanHop(Flight f) { return f == Flight::kPlanned || f == Flight::kReplanned; }
 
 struct Robot {
   Mode mode{Mode::kAnchored};
@@ -187,8 +189,9 @@ class Climb {
   bool fly(const std::vector<std::size_t>& group);
   // A profile that takes robot r from where it is (at rest) back to its planned site, solved by
   // the hop optimiser and aimed off by the miss of trial flights; empty (and \p why) when none.
+  // \p miss: the best trial's distance from the site [m].
   std::vector<dynamics::ThrustNode> hopBack(std::size_t r, Flight flight, double aim,
-                                            std::string& why);
+                                            std::string& why, double* miss = nullptr);
   bool hangAndRecover(double& delay);
   bool correct(const std::vector<std::size_t>& group, double& delay);
   void fell(double t, const std::string& why) {
@@ -205,9 +208,10 @@ class Climb {
       const Robot& b = robots_[r];
       if (b.mode != Mode::kFlying) continue;
       s += (s.empty() ? "; in flight: robot " : ", robot ") + std::to_string(r + 1) + " on ";
-      if (b.flight == Flight::kPlanned && b.plan_hop > 0) {
+      if (isPlanHop(b.flight) && b.plan_hop > 0) {
         s += "hop " + std::to_string(b.plan_hop) + " of the plan (" +
-             plan_.hops[b.plan_hop - 1].solver + ")";
+             plan_.hops[b.plan_hop - 1].solver +
+             (b.flight == Flight::kReplanned ? ", re-solved before take-off)" : ")");
       } else {
         s += b.flight == Flight::kRecovery ? "a recovery hop" : "a correction hop";
       }
@@ -216,18 +220,24 @@ class Climb {
     return s;
   }
 
-  // The state of the climb, to fly a trial and go back.
+  // The state of the climb, to fly a trial and go back. The recorded samples are only ever
+  // appended to: a snapshot keeps their count, not a copy.
   struct Snapshot {
     std::vector<Robot> robots;
     double t, next_sample, min_util_inv, landing_sum;
     std::size_t landings;
-    ClimbSimulation out;
+    ClimbSimulation out;  // without its samples
+    std::size_t samples;
     dynamics::FormationTethers tethers;
     std::string first_let_go;
   };
-  [[nodiscard]] Snapshot snapshot() const {
-    return {robots_,   t_,   next_sample_, min_util_inv_, landing_sum_,
-            landings_, out_, tethers_,     first_let_go_};
+  [[nodiscard]] Snapshot snapshot() {
+    std::vector<SimulationSample> samples = std::move(out_.samples);
+    out_.samples.clear();
+    Snapshot s{robots_,   t_,   next_sample_,   min_util_inv_, landing_sum_,
+               landings_, out_, samples.size(), tethers_,      first_let_go_};
+    out_.samples = std::move(samples);
+    return s;
   }
   void restore(const Snapshot& s) {
     cache_valid_ = false;
@@ -237,10 +247,18 @@ class Climb {
     min_util_inv_ = s.min_util_inv;
     landing_sum_ = s.landing_sum;
     landings_ = s.landings;
+    std::vector<SimulationSample> samples = std::move(out_.samples);
+    samples.resize(std::min(samples.size(), s.samples));
     out_ = s.out;
+    out_.samples = std::move(samples);
     tethers_ = s.tethers;
     first_let_go_ = s.first_let_go;
   }
+  // Whether robot r's planned flight, flown from \p before, needs re-solving.
+  [[nodiscard]] bool needsReplan(std::size_t r, const Snapshot& before, bool flew) const;
+  // Fly robot r's hop again from \p before on a profile re-solved from where it took off, when
+  // one lands nearer its site without an anchor letting go; else keep the planned flight.
+  bool replan(std::size_t r, const Snapshot& before, bool flew, double& delay);
 
   const Plan& plan_;
   const SimulationOptions& o_;
@@ -507,7 +525,7 @@ void Climb::touchdown(std::size_t r, double t) {
   out_.landing_error_worst = std::max(out_.landing_error_worst, err);
   landing_sum_ += err;
   ++landings_;
-  if (b.flight == Flight::kPlanned) out_.landing_errors.push_back(err);
+  if (isPlanHop(b.flight)) out_.landing_errors.push_back(err);
   if (b.fail_next) {
     b.fail_next = false;
     b.mode = Mode::kFalling;
@@ -567,7 +585,7 @@ bool Climb::fly(const std::vector<std::size_t>& group) {
 // Solve the hop back with the optimiser, which knows nothing of the tethers; fly it (on a copy
 // of the climb); aim off by the miss and solve again, until it lands within \p aim [m].
 std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, double aim,
-                                                 std::string& why) {
+                                                 std::string& why, double* miss_out) {
   Robot& b = robots_[r];
   dynamics::HopRequest req;
   req.robot = plan_.scenario.robot;
@@ -583,10 +601,11 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     const double overlap = req.robot.radius() - req.terrain->distance(req.start_W, nullptr);
     req.limits.contact_allowance = std::max(0.0, overlap) + kContactSlack;
   }
-  // A correction is optional: an Ipopt solve that stalls is given up where the planner's exact
-  // hops give up, the robot staying where it gripped.
+  // A correction or a re-solve is optional: an Ipopt solve that stalls is given up where the
+  // planner's exact hops give up, the robot staying where it gripped or flying its plan.
+  const bool optional = flight == Flight::kCorrection || flight == Flight::kReplanned;
   dynamics::HopOptimizerOptions options;
-  if (flight == Flight::kCorrection) options.ipopt.max_iterations = kExactHopIpoptIterations;
+  if (optional) options.ipopt.max_iterations = kExactHopIpoptIterations;
   const Eigen::Vector3d site = b.target;
   std::vector<dynamics::ThrustNode> profile;
   double best = std::numeric_limits<double>::infinity();
@@ -601,8 +620,8 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     const Snapshot saved = snapshot();
     takeOff(r, trial, t_, b.s.p_W, site, flight);
     bool flew = fly({r});
-    // A correction is optional: one that makes an anchor let go is not flown.
-    if (flight == Flight::kCorrection && out_.let_go.size() > saved.out.let_go.size()) {
+    // An optional hop that makes an anchor let go is not flown.
+    if (optional && out_.let_go.size() > saved.out.let_go.size()) {
       flew = false;
     }
     const Eigen::Vector3d miss = robots_[r].s.p_W - site;
@@ -621,7 +640,41 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     if (miss.norm() < aim) break;
     req.target_W -= miss;
   }
+  if (miss_out) *miss_out = best;
   return profile;
+}
+
+bool Climb::needsReplan(std::size_t r, const Snapshot& before, bool flew) const {
+  if (!flew || out_.let_go.size() > before.out.let_go.size()) return true;
+  const Robot& b = robots_[r];
+  return b.mode == Mode::kAnchored && (b.s.p_W - b.target).norm() > o_.site_tolerance;
+}
+
+bool Climb::replan(std::size_t r, const Snapshot& before, bool flew, double& delay) {
+  const bool clean = flew && out_.let_go.size() == before.out.let_go.size();
+  const double planned_miss = clean ? (robots_[r].s.p_W - robots_[r].target).norm()
+                                    : std::numeric_limits<double>::infinity();
+  Snapshot flown = snapshot();
+  restore(before);
+  // From take-off as the plan had it: r at its grip, turned for its planned profile.
+  std::string why;
+  double miss = std::numeric_limits<double>::infinity();
+  std::vector<dynamics::ThrustNode> profile =
+      hopBack(r, Flight::kReplanned, kCorrectionAim, why, &miss);
+  if (profile.empty() || !(miss < planned_miss)) {
+    restore(flown);
+    ++out_.replans_failed;
+    return flew;
+  }
+  Robot& b = robots_[r];
+  const double planned_duration = b.t_end - b.t0;
+  const double t0 = t_;
+  takeOff(r, std::move(profile), t_, b.s.p_W, b.target, Flight::kReplanned);
+  ++out_.replanned_hops;
+  const bool ok = fly({r});
+  // The plan's later hops wait for a re-solved hop that takes longer than the planned one.
+  delay += std::max(0.0, t_ - t0 - planned_duration);
+  return ok;
 }
 
 // The robots of \p group that gripped more than the site tolerance off their planned sites hop
@@ -740,7 +793,17 @@ ClimbSimulation Climb::run() {
     }
     if (!ok) break;
     out_.hops_simulated += group.size();
-    if (!fly(group) || !hangAndRecover(delay) || !correct(group, delay)) ok = false;
+    // A lone hop (not one set to fail) is flown from a snapshot, and flown again re-solved
+    // from where it took off if its planned profile misses or makes an anchor let go.
+    const bool replannable =
+        o_.replan_misses && group.size() == 1 && !robots_[group.front()].fail_next;
+    std::optional<Snapshot> before;
+    if (replannable) before = snapshot();
+    bool flew = fly(group);
+    if (replannable && needsReplan(group.front(), *before, flew)) {
+      flew = replan(group.front(), *before, flew, delay);
+    }
+    if (!flew || !hangAndRecover(delay) || !correct(group, delay)) ok = false;
     if (o_.progress) o_.progress(t_, out_.hops_simulated);
   }
   out_.extra_time = delay;

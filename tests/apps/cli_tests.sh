@@ -400,12 +400,16 @@ for n in p["hops"][-1]["thrust_profile"]:
     n["thrust_n"] = [c * x + s * z, y, -s * x + c * z]
 json.dump(p, open(sys.argv[2], "w"))
 PY
-check "simulate --no-corrections ends off its site (exit 3)" run 3 simulate "$tmp/turned-plan.json" --open-loop --no-corrections --json
+check "simulate --no-corrections ends off its site (exit 3)" run 3 simulate "$tmp/turned-plan.json" --open-loop --no-corrections --no-replan --json
 check "simulate --no-corrections says which robot" python3 -c "import json; d=json.load(open('$tmp/out')); assert not d['succeeded'] and ' ends ' in d['reason'] and d['correction_hops'] == 0, d"
-check "simulate corrects a landing off its site" run 0 simulate "$tmp/turned-plan.json" --open-loop --json
-check "simulate correction counted" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['correction_hops'] >= 1 and d['correction_propellant_kg'] > 0 and d['corrections_failed'] == 0, d"
+check "simulate corrects a landing off its site" run 0 simulate "$tmp/turned-plan.json" --open-loop --no-replan --json
+check "simulate correction counted" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['correction_hops'] >= 1 and d['correction_propellant_kg'] > 0 and d['corrections_failed'] == 0 and d['replanned_hops'] == 0, d"
+# By default the hop that would miss is re-solved before take-off: no correction needed.
+check "simulate re-solves a hop that would miss" run 0 simulate "$tmp/turned-plan.json" --open-loop --no-corrections --json
+check "simulate re-solved hop counted" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['replanned_hops'] == 1 and d['replans_failed'] == 0 and d['correction_hops'] == 0 and d['landing_errors_m'][-1] < 0.05, d"
 check "simulate --help names --no-corrections" run 0 simulate --help
 check "simulate --help text" has "--no-corrections" "$tmp/out"
+check "simulate --help names --no-replan" has "--no-replan" "$tmp/out"
 check "simulate csv header" has "t_s,r1_x_m,r1_y_m,r1_z_m" "$tmp/sim.csv"
 check "simulate csv centre" has "centre_z_m" "$tmp/sim.csv"
 check "simulate summary" run 0 simulate "$tmp/sim-plan.json"

@@ -171,6 +171,7 @@ TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   o.guided = false;
   o.sample_interval = 0.0;
   o.correct_misses = false;
+  o.replan_misses = false;  // the hop flies as planned (ARobotWhosePlannedHopWouldMissReSolvesIt)
   const ClimbSimulation left = simulateClimb(plan, o);
   EXPECT_FALSE(left.succeeded);
   EXPECT_THAT(left.message, HasSubstr("robot " + std::to_string(r + 1) + " ends"));
@@ -198,6 +199,53 @@ TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   // The correction is not a planned hop: the landing errors are the plan's hops' only.
   EXPECT_EQ(sim.landing_errors.size(), plan.hops.size());
   EXPECT_NEAR(sim.landing_errors.back(), left.landing_errors.back(), 1e-9);
+}
+
+TEST(ClimbSimulation, ARobotWhosePlannedHopWouldMissReSolvesIt) {
+  // The last hop's thrust turned 20 degrees, flown open-loop, lands decimetres off its site
+  // (ARobotThatGripsOffItsSiteHopsBackToIt). Re-solved before take-off from where the robot
+  // grips, it lands within 5 cm of the site: no correction hop, and only the re-solved
+  // flight's propellant counted.
+  Plan plan = shortPlan();
+  PlannedHop& last = plan.hops.back();
+  const Eigen::AngleAxisd turn(20.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
+  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  const auto r = static_cast<std::size_t>(last.robot - 1);
+  SimulationOptions o;
+  o.guided = false;
+  o.sample_interval = 0.05;
+  o.correct_misses = false;
+  o.replan_misses = false;
+  const ClimbSimulation planned = simulateClimb(plan, o);
+  ASSERT_FALSE(planned.succeeded);
+  ASSERT_GT(planned.landing_errors.back(), o.site_tolerance);
+
+  o.replan_misses = true;
+  const ClimbSimulation sim = simulateClimb(plan, o);
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  EXPECT_EQ(sim.replanned_hops, 1u);
+  EXPECT_EQ(sim.replans_failed, 0u);
+  EXPECT_EQ(sim.correction_hops, 0u);
+  EXPECT_EQ(sim.hops_simulated, plan.hops.size());
+  EXPECT_LT(sim.landing_errors.back(), 0.05);
+  // The earlier hops are flown as before; the re-solved hop is a least-propellant hop from
+  // rest, cheaper than the turned profile's.
+  for (std::size_t k = 0; k + 1 < plan.hops.size(); ++k) {
+    EXPECT_NEAR(sim.landing_errors[k], planned.landing_errors[k], 1e-9) << k + 1;
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (k != r) {
+      EXPECT_NEAR(sim.propellant_used[k], planned.propellant_used[k], 1e-9) << k + 1;
+    }
+  }
+  EXPECT_LT(sim.propellant_used[r], planned.propellant_used[r]);
+  // The planned flight it replaced leaves no trace in the recorded trajectory: one sample per
+  // interval, in order.
+  for (std::size_t k = 1; k < sim.samples.size(); ++k) {
+    ASSERT_GT(sim.samples[k].t, sim.samples[k - 1].t) << k;
+  }
+  EXPECT_NEAR(sim.samples.back().robots[r].x(), last.to_W.x(), 0.05);
+  EXPECT_NEAR(sim.samples.back().robots[r].z(), last.to_W.z(), 0.05);
 }
 
 TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {

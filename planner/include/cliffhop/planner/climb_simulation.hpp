@@ -24,7 +24,11 @@
 /// that point (its residual speed, < 2 cm/s, is set to zero: it is the spines' last drag); the rest
 /// of the plan follows, delayed by the time lost. A robot that grips more than the site
 /// tolerance off its planned site hops back to it the same way, a *correction*
-/// (SimulationOptions::correct_misses), unless its trial flight makes an anchor let go.
+/// (SimulationOptions::correct_misses), unless its trial flight makes an anchor let go. Before
+/// that, a lone hop whose planned profile, flown from where the robot grips, would land more
+/// than the site tolerance off or make an anchor let go is re-solved from there the same way and
+/// flown on the new profile when that lands nearer (SimulationOptions::replan_misses): the
+/// planned flight is then a prediction the robot discards, not part of the climb.
 ///
 /// Frame W of the wall: x along the wall, z up, y out of the wall.
 
@@ -84,6 +88,12 @@ struct SimulationOptions {
   /// goes on, as an operator would have it do; its propellant and time are counted. False: it
   /// stays where it gripped, and only the last grip of each robot is held to the tolerance.
   bool correct_misses{true};
+  /// A lone hop of the plan whose planned profile would land more than site_tolerance off its
+  /// site, or make an anchor let go, is re-solved before take-off from where the robot grips
+  /// (Ipopt, aimed by trial flights as a correction is) and flown on the new profile when that
+  /// lands nearer, as the robot's own planner would, knowing the formation's state. False: every
+  /// hop is flown on its planned profile.
+  bool replan_misses{true};
   dynamics::GuidanceOptions guidance{};  ///< gains of the guidance when guided
   SimulationProgress progress{};
 };
@@ -142,8 +152,9 @@ struct ClimbSimulation {
   std::vector<int> let_go;           ///< robots whose anchors let go, in order
   std::vector<double> let_go_times;  ///< when [s]
   double extra_propellant{0.0};      ///< propellant of the recovery hops [kg]
-  double extra_time{0.0};            ///< time lost to failed grips and corrections [s]
-  std::size_t hops_simulated{0};     ///< planned hops flown (recoveries not counted)
+  /// Time lost to failed grips, corrections and re-solved hops that fly longer [s].
+  double extra_time{0.0};
+  std::size_t hops_simulated{0};  ///< planned hops flown (recoveries not counted)
   std::size_t recovery_hops{0};
   /// Hops back to a planned site after a landing more than the site tolerance off it
   /// (SimulationOptions::correct_misses), their propellant [kg] (not in extra_propellant),
@@ -151,6 +162,10 @@ struct ClimbSimulation {
   std::size_t correction_hops{0};
   double correction_propellant{0.0};
   std::size_t corrections_failed{0};
+  /// Hops of the plan flown on a profile re-solved before take-off
+  /// (SimulationOptions::replan_misses), and hops that needed one but none was found better.
+  std::size_t replanned_hops{0};
+  std::size_t replans_failed{0};
   std::int64_t steps{0};     ///< accepted integrator steps
   std::int64_t segments{0};  ///< integrations between events (restarts)
   std::vector<SimulationSample> samples;
