@@ -248,6 +248,37 @@ TEST(ClimbSimulation, ARobotWhosePlannedHopWouldMissReSolvesIt) {
   EXPECT_NEAR(sim.samples.back().robots[r].z(), last.to_W.z(), 0.05);
 }
 
+TEST(ClimbSimulation, AHopWhosePlannedFlightWouldPullAnAnchorOffIsReSolved) {
+  // Grips of 10 spines (15 N) hold the plain climb and a hopping robot's tether, not much more
+  // (GripsTooWeakToHoldAFallReportTheFall). The last hop's thrust turned 30 degrees about the
+  // wall's normal, flown open-loop, carries the robot metres to the side until its tether pulls
+  // the anchors off; re-solved before take-off it lands on its site and nothing lets go.
+  Plan plan = shortPlan();
+  plan.wall_spines = 10.0;
+  PlannedHop& last = plan.hops.back();
+  const Eigen::AngleAxisd turn(30.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
+  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  SimulationOptions o;
+  o.guided = false;
+  o.sample_interval = 0.0;
+  o.replan_misses = false;
+  const ClimbSimulation planned = simulateClimb(plan, o);
+  EXPECT_FALSE(planned.succeeded);
+  EXPECT_FALSE(planned.let_go.empty());
+  EXPECT_THAT(planned.message, HasSubstr("in flight: robot " + std::to_string(last.robot) +
+                                         " on hop " + std::to_string(plan.hops.size())));
+
+  o.replan_misses = true;
+  const ClimbSimulation sim = simulateClimb(plan, o);
+  ASSERT_TRUE(sim.succeeded) << sim.message;
+  EXPECT_TRUE(sim.let_go.empty());
+  EXPECT_EQ(sim.replanned_hops, 1u);
+  EXPECT_EQ(sim.replans_failed, 0u);
+  EXPECT_EQ(sim.correction_hops, 0u);
+  EXPECT_LT(sim.landing_errors.back(), 0.05);
+  EXPECT_NEAR(sim.height, sim.planned_height, 0.1);
+}
+
 TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {
   Plan plan = shortPlan();
   // 15 N a grip: each anchor holds itself and the pull of a hopping robot's tether, not the
