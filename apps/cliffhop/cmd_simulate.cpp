@@ -42,8 +42,9 @@ void checkWritable(const std::string& option, const std::string& path) {
   }
 }
 
-// The terrain a plan was made on, for the replay to draw; null for the flat wall. A relative
-// path is tried as it is, then beside the plan file.
+// The terrain a plan was made on, whose sites the anchors grip (and whose rock the hops back
+// clear and the replay draws); null for the flat wall. A relative path is tried as it is, then
+// beside the plan file.
 std::unique_ptr<terrain::Terrain> planTerrain(const planner::Plan& plan,
                                               const std::string& plan_file) {
   namespace fs = std::filesystem;
@@ -56,7 +57,8 @@ std::unique_ptr<terrain::Terrain> planTerrain(const planner::Plan& plan,
   }
   if (!fs::exists(path, ec)) {
     throw InputError("names the terrain '" + plan.terrain_file +
-                         "', which --html needs to draw the cliff and which does not exist",
+                         "', which does not exist (relative to the working directory or "
+                         "beside the plan): the simulation needs its grip sites and rock",
                      "terrain", plan_file);
   }
   return std::make_unique<terrain::Terrain>(

@@ -479,8 +479,11 @@ d = json.load(open(sys.argv[1])); d["terrain"] = "gone.bt"
 json.dump(d, open(sys.argv[2], "w"))
 PY
 check "simulate html of a plan whose terrain is gone exits 2" run 2 simulate "$tmp/lost-terrain-plan.json" --html "$tmp/lost.html"
-check "simulate html terrain message" has "'terrain' names the terrain 'gone.bt', which --html needs" "$tmp/err"
+check "simulate html terrain message" has "'terrain' names the terrain 'gone.bt', which does not exist" "$tmp/err"
 check "simulate html terrain wrote nothing" test ! -e "$tmp/lost.html"
+# Without --html too: the simulation needs the terrain's sites, and does not fall back silently.
+check "simulate of a plan whose terrain is gone exits 2" run 2 simulate "$tmp/lost-terrain-plan.json"
+check "simulate terrain message names what it needs" has "the simulation needs its grip sites and rock" "$tmp/err"
 
 # cliffhop tradestudy: the formation-size trade study (eqs. 10-14, Figs. 14-15), its open
 # choices, and the measured fitness.
