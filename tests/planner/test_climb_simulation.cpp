@@ -159,13 +159,20 @@ TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
   EXPECT_NEAR(sim.time - plain.time, sim.extra_time, 1e-6);
 }
 
+// shortPlan with its last hop's thrust turned \p degrees about the wall's normal (y): flown
+// open-loop, the robot goes off to the side of its site.
+Plan withLastHopTurned(double degrees) {
+  Plan plan = shortPlan();
+  const Eigen::AngleAxisd turn(degrees * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
+  for (ThrustPoint& p : plan.hops.back().thrust) p.thrust_W = turn * p.thrust_W;
+  return plan;
+}
+
 TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   // The plan's last hop with its thrust turned 20 degrees about the wall's normal, flown
   // open-loop (no guidance to correct it): the robot lands decimetres to the side of its site.
-  Plan plan = shortPlan();
-  PlannedHop& last = plan.hops.back();
-  const Eigen::AngleAxisd turn(20.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
-  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  const Plan plan = withLastHopTurned(20.0);
+  const PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
   SimulationOptions o;
   o.guided = false;
@@ -206,10 +213,8 @@ TEST(ClimbSimulation, ARobotWhosePlannedHopWouldMissReSolvesIt) {
   // (ARobotThatGripsOffItsSiteHopsBackToIt). Re-solved before take-off from where the robot
   // grips, it lands within 5 cm of the site: no correction hop, and only the re-solved
   // flight's propellant counted.
-  Plan plan = shortPlan();
-  PlannedHop& last = plan.hops.back();
-  const Eigen::AngleAxisd turn(20.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
-  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  const Plan plan = withLastHopTurned(20.0);
+  const PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
   SimulationOptions o;
   o.guided = false;
@@ -253,11 +258,9 @@ TEST(ClimbSimulation, AHopWhosePlannedFlightWouldPullAnAnchorOffIsReSolved) {
   // (GripsTooWeakToHoldAFallReportTheFall). The last hop's thrust turned 30 degrees about the
   // wall's normal, flown open-loop, carries the robot metres to the side until its tether pulls
   // the anchors off; re-solved before take-off it lands on its site and nothing lets go.
-  Plan plan = shortPlan();
+  Plan plan = withLastHopTurned(30.0);
   plan.wall_spines = 10.0;
-  PlannedHop& last = plan.hops.back();
-  const Eigen::AngleAxisd turn(30.0 * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
-  for (ThrustPoint& p : last.thrust) p.thrust_W = turn * p.thrust_W;
+  const PlannedHop& last = plan.hops.back();
   SimulationOptions o;
   o.guided = false;
   o.sample_interval = 0.0;
