@@ -254,6 +254,10 @@ class Climb {
     tethers_ = s.tethers;
     first_let_go_ = s.first_let_go;
   }
+  // Whether an anchor has let go since \p s was taken.
+  [[nodiscard]] bool letGoSince(const Snapshot& s) const {
+    return out_.let_go.size() > s.out.let_go.size();
+  }
   // Whether robot r's planned flight, flown from \p before, needs re-solving.
   [[nodiscard]] bool needsReplan(std::size_t r, const Snapshot& before, bool flew) const;
   // Fly robot r's hop again from \p before on a profile re-solved from where it took off, when
@@ -621,7 +625,7 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     takeOff(r, trial, t_, b.s.p_W, site, flight);
     bool flew = fly({r});
     // An optional hop that makes an anchor let go is not flown.
-    if (optional && out_.let_go.size() > saved.out.let_go.size()) {
+    if (optional && letGoSince(saved)) {
       flew = false;
     }
     const Eigen::Vector3d miss = robots_[r].s.p_W - site;
@@ -645,13 +649,13 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
 }
 
 bool Climb::needsReplan(std::size_t r, const Snapshot& before, bool flew) const {
-  if (!flew || out_.let_go.size() > before.out.let_go.size()) return true;
+  if (!flew || letGoSince(before)) return true;
   const Robot& b = robots_[r];
   return b.mode == Mode::kAnchored && (b.s.p_W - b.target).norm() > o_.site_tolerance;
 }
 
 bool Climb::replan(std::size_t r, const Snapshot& before, bool flew, double& delay) {
-  const bool clean = flew && out_.let_go.size() == before.out.let_go.size();
+  const bool clean = flew && !letGoSince(before);
   const double planned_miss = clean ? (robots_[r].s.p_W - robots_[r].target).norm()
                                     : std::numeric_limits<double>::infinity();
   Snapshot flown = snapshot();

@@ -168,17 +168,25 @@ Plan withLastHopTurned(double degrees) {
   return plan;
 }
 
+// Open-loop (no guidance to correct a hop), every hop flown on its planned profile and no
+// landing corrected, trajectory sampled every \p sample_interval [s] (0: none).
+SimulationOptions asPlannedOpenLoop(double sample_interval) {
+  SimulationOptions o;
+  o.guided = false;
+  o.sample_interval = sample_interval;
+  o.correct_misses = false;
+  o.replan_misses = false;
+  return o;
+}
+
 TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   // The plan's last hop with its thrust turned 20 degrees about the wall's normal, flown
   // open-loop (no guidance to correct it): the robot lands decimetres to the side of its site.
   const Plan plan = withLastHopTurned(20.0);
   const PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
-  SimulationOptions o;
-  o.guided = false;
-  o.sample_interval = 0.0;
-  o.correct_misses = false;
-  o.replan_misses = false;  // the hop flies as planned (ARobotWhosePlannedHopWouldMissReSolvesIt)
+  // The hop flies as planned (ARobotWhosePlannedHopWouldMissReSolvesIt re-solves it).
+  SimulationOptions o = asPlannedOpenLoop(0.0);
   const ClimbSimulation left = simulateClimb(plan, o);
   EXPECT_FALSE(left.succeeded);
   EXPECT_THAT(left.message, HasSubstr("robot " + std::to_string(r + 1) + " ends"));
@@ -216,11 +224,7 @@ TEST(ClimbSimulation, ARobotWhosePlannedHopWouldMissReSolvesIt) {
   const Plan plan = withLastHopTurned(20.0);
   const PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
-  SimulationOptions o;
-  o.guided = false;
-  o.sample_interval = 0.05;
-  o.correct_misses = false;
-  o.replan_misses = false;
+  SimulationOptions o = asPlannedOpenLoop(0.05);
   const ClimbSimulation planned = simulateClimb(plan, o);
   ASSERT_FALSE(planned.succeeded);
   ASSERT_GT(planned.landing_errors.back(), o.site_tolerance);
@@ -261,10 +265,8 @@ TEST(ClimbSimulation, AHopWhosePlannedFlightWouldPullAnAnchorOffIsReSolved) {
   Plan plan = withLastHopTurned(30.0);
   plan.wall_spines = 10.0;
   const PlannedHop& last = plan.hops.back();
-  SimulationOptions o;
-  o.guided = false;
-  o.sample_interval = 0.0;
-  o.replan_misses = false;
+  SimulationOptions o = asPlannedOpenLoop(0.0);
+  o.correct_misses = true;  // a correction would be counted: the re-solved hop needs none
   const ClimbSimulation planned = simulateClimb(plan, o);
   EXPECT_FALSE(planned.succeeded);
   EXPECT_FALSE(planned.let_go.empty());
