@@ -80,7 +80,9 @@ HopSolution precheckHop(const HopRequest& request, std::string solver) {
   return sol;
 }
 
-HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
+namespace {
+
+HopSolution optimizeHopAtMesh(const HopRequest& request, const HopOptimizerOptions& options) {
   HopSolution sol = precheckHop(request, "ipopt");
   if (!sol.reason.empty()) return sol;
   int iterations = 0;
@@ -174,6 +176,31 @@ HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& op
     }
   }
   return decoded;
+}
+
+}  // namespace
+
+HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
+  HopSolution full = optimizeHopAtMesh(request, options);
+  const bool failed =
+      full.status == HopStatus::kInfeasible || full.status == HopStatus::kNotConverged;
+  if (!failed || !options.throttle_fallback || !options.mesh.full_thrust || full.nodes.empty()) {
+    return full;
+  }
+  // Bang-bang is the optimum of a hop the wheels can steer; where its burns are too short for
+  // them to turn the thrust, a throttled one may be long enough.
+  HopOptimizerOptions throttled = options;
+  throttled.mesh.full_thrust = false;
+  // From Ipopt's usual cold start: the rocket-equation guess that warm-starts a full-thrust hop
+  // is what failed.
+  throttled.warm_start = false;
+  HopSolution t = optimizeHopAtMesh(request, throttled);
+  t.iterations += full.iterations;
+  t.solve_time_s += full.solve_time_s;
+  if (t.status == HopStatus::kOptimal || t.status == HopStatus::kEscape) return t;
+  full.iterations = t.iterations;
+  full.solve_time_s = t.solve_time_s;
+  return full;
 }
 
 }  // namespace cliffhop::dynamics

@@ -608,8 +608,8 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
   // A correction or a re-solve is optional: an Ipopt solve that stalls is given up where the
   // planner's exact hops give up, the robot staying where it gripped or flying its plan.
   const bool optional = flight == Flight::kCorrection || flight == Flight::kReplanned;
-  dynamics::HopOptimizerOptions options;
-  if (optional) options.ipopt.max_iterations = kExactHopIpoptIterations;
+  const dynamics::HopOptimizerOptions options =
+      optional ? exactHopOptions() : dynamics::HopOptimizerOptions{};
   const Eigen::Vector3d site = b.target;
   std::vector<dynamics::ThrustNode> profile;
   double best = std::numeric_limits<double>::infinity();

@@ -7,6 +7,13 @@
 
 namespace cliffhop::planner {
 
+dynamics::HopOptimizerOptions exactHopOptions() {
+  dynamics::HopOptimizerOptions options;
+  options.ipopt.max_iterations = kExactHopIpoptIterations;
+  options.ipopt.options.push_back({"max_resto_iter", "5"});
+  return options;
+}
+
 std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
                                         std::uint32_t from, std::uint32_t to, double mass,
                                         double start_time, std::string& why) {
@@ -21,9 +28,7 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   req.terrain = sites.clearance();
   // A hop that Ipopt has not solved in kExactHopIpoptIterations is one it stalls on (about rough
   // rock); the shooting below then answers in milliseconds.
-  dynamics::HopOptimizerOptions options;
-  options.ipopt.max_iterations = kExactHopIpoptIterations;
-  dynamics::HopSolution hop = dynamics::optimizeHop(req, options);
+  dynamics::HopSolution hop = dynamics::optimizeHop(req, exactHopOptions());
   if (hop.status == dynamics::HopStatus::kNotConverged ||
       hop.status == dynamics::HopStatus::kInfeasible) {
     // Ipopt's collocation stalls on a few hops about rough rock (a local infeasibility of the

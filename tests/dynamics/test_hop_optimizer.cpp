@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/dynamics/hop_replay.hpp"
 
 namespace cliffhop::dynamics {
 namespace {
@@ -179,6 +184,67 @@ TEST(HopOptimizer, AStartOverlappingTheRockIsEasedByTheContactAllowance) {
   ASSERT_TRUE(ref);
   EXPECT_LT(hop.propellant, 0.75 * strict.propellant);
   EXPECT_GT(hop.propellant, ref->propellant);
+}
+
+// Signed distance from p to the box of centre c and half-sizes h [m].
+double boxDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = (p - c).cwiseAbs() - h;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+TEST(HopOptimizer, AHopNoFullThrustBurnMakesIsSolvedThrottled) {
+  // The robot grips in a groove between two fins of rock (0.1 m thick, 0.4 m proud of the
+  // wall, from 0.5 m below it to 0.5 m above), and its target is 0.6 m across and 0.8 m up,
+  // beyond the right fin: it must rise out of the groove before it turns across, and the
+  // 0.02 N m wheels do not turn the thrust that far within a full-thrust burn. Ipopt finds no
+  // full-thrust hop; throttled, the burn is long enough for the turn.
+  HopRequest req = straightUp(0.0);
+  const double r = req.robot.radius();
+  req.target_W = Eigen::Vector3d(0.6, r, 0.8);
+  auto rock = [](const Eigen::Vector3d& p) {
+    double d = p.y();
+    for (double side : {-1.0, 1.0}) {
+      d = std::min(d, boxDistance(p, Eigen::Vector3d(side * 0.22, 0.2, 0.0),
+                                  Eigen::Vector3d(0.05, 0.2, 0.5)));
+    }
+    return d;
+  };
+  req.terrain = ClearanceQuery{[rock](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+    if (grad) {
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d e = 1e-6 * Eigen::Vector3d::Unit(i);
+        (*grad)(i) = (rock(p + e) - rock(p - e)) / 2e-6;
+      }
+    }
+    return rock(p);
+  }};
+  HopOptimizerOptions bang_bang;
+  bang_bang.throttle_fallback = false;
+  const HopSolution full = optimizeHop(req, bang_bang);
+  EXPECT_NE(full.status, HopStatus::kOptimal);
+
+  const HopSolution hop = optimizeHop(req);
+  ASSERT_EQ(hop.status, HopStatus::kOptimal) << hop.reason;
+  EXPECT_GT(hop.iterations, full.iterations);  // the full-thrust solves count too
+  EXPECT_NEAR((hop.nodes.back().p_W - req.target_W).norm(), 0.0, 1e-6);
+  EXPECT_GE(hop.propellant, hop.impulsive_bound);
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < hop.nodes.size(); ++j) {
+    const HopNode& n = hop.nodes[j];
+    if (j > 0 && j + 1 < hop.nodes.size()) {
+      EXPECT_GE(rock(n.p_W), r - 1e-6) << j;
+    }
+    EXPECT_LE(n.thrust_W.norm(), req.robot.thruster.thrust_max * (1.0 + 1e-9)) << j;
+    if (n.t < hop.burn_time) least = std::min(least, n.thrust_W.norm());
+  }
+  EXPECT_LT(least, 0.5 * req.robot.thruster.thrust_max);  // throttled in the burn
+  // The robot can fly it: the 6-DOF replay with the PD loop through the 0.02 N m wheels lands
+  // within 0.2 m of the target (0.14 m measured).
+  ReplayOptions replay;
+  replay.sample_interval = 0.0;
+  const HopReplay flown = replayHop(hop, req, replay);
+  ASSERT_TRUE(flown.ok) << flown.message;
+  EXPECT_LT(flown.landing_error, 0.2);
 }
 
 TEST(HopOptimizer, ThrustToWeightOfOneIsInfeasibleAndSaysSo) {

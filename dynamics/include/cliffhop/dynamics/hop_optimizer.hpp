@@ -22,6 +22,11 @@ struct HopOptimizerOptions {
   bool warm_start{true};
   double warm_mu_init{1e-8};  ///< initial barrier parameter of the warm start
   int warm_iterations{20};    ///< iterations the warm start may take before the cold start
+  /// When no full-thrust hop meets the limits (HopMesh::full_thrust), solve again with the
+  /// thrust's magnitude free: a throttled burn is longer, and gives the wheels the time to turn
+  /// the thrust that a full-thrust burn is too short for (the hops round rock of a light robot,
+  /// whose full-thrust burns are short). Bang-bang is optimal only where it is feasible.
+  bool throttle_fallback{true};
 };
 
 /// Propellant of the ideal impulsive hop from start to target [kg]: one kick of the slowest
@@ -37,7 +42,8 @@ struct HopOptimizerOptions {
 [[nodiscard]] HopSolution precheckHop(const HopRequest& request, std::string solver);
 
 /// Optimise one hop with Ipopt: warm-started, then (if that fails) cold-started; a hop that
-/// cannot arrive slowly enough on a coast is tried again with a braking burn. The iterations
+/// cannot arrive slowly enough on a coast is tried again with a braking burn, and one that no
+/// full-thrust burn makes, throttled (HopOptimizerOptions::throttle_fallback). The iterations
 /// and solve time of the answer add up every solve made. Never throws for an infeasible hop:
 /// the status says so.
 [[nodiscard]] HopSolution optimizeHop(const HopRequest& request,

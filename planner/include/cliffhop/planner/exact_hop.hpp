@@ -1,13 +1,15 @@
 #pragma once
 /// \file exact_hop.hpp
 /// A planned hop solved exactly: the search and the fixed gait choose where a robot hops, this
-/// optimises the hop (Ipopt, with the terrain's clearance; NLopt's shooting where Ipopt does
-/// not converge) at the robot's mass and makes it a hop of the plan, with its thrust profile.
+/// optimises the hop (Ipopt, with the terrain's clearance, at full thrust or else throttled;
+/// NLopt's shooting where Ipopt does not converge) at the robot's mass and makes it a hop of the
+/// plan, with its thrust profile.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include "cliffhop/dynamics/hop_optimizer.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/scenario.hpp"
 #include "cliffhop/planner/site_source.hpp"
@@ -18,6 +20,14 @@ namespace cliffhop::planner {
 /// rough rock (measured over the 750 hops of the default cliff's climb), a stalling one
 /// hundreds. The simulation's correction hops give up at the same count.
 constexpr int kExactHopIpoptIterations = 60;
+
+/// The Ipopt options of a hop between sites (the planner's exact hops, the simulation's
+/// corrections and re-solves): at most kExactHopIpoptIterations iterations per solve, and at
+/// most 5 of Ipopt's restoration phase per restoration (max_resto_iter). A hop between sites
+/// that enters restoration is mostly one no full-thrust burn makes, which the throttled
+/// fallback (HopOptimizerOptions::throttle_fallback) then solves: the restoration limit takes
+/// 14 % off the iterations of those failures (measured over the default cliff's climb).
+[[nodiscard]] dynamics::HopOptimizerOptions exactHopOptions();
 
 /// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
 /// [kg], starting at \p start_time [s]. Nothing, with \p why set, when the hop cannot be made
