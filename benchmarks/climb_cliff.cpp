@@ -4,7 +4,10 @@
 // hop solved exactly, planClimb). Prints each phase's wall and CPU
 // time and what it produced; --json for a script. Not a Google Benchmark: one run is 30-60 s.
 //
-//   climb_cliff [--goal M] [--seed N] [--wheel-torque NM] [--json]
+//   climb_cliff [--goal M] [--seed N | --seeds A-B] [--wheel-torque NM] [--json]
+//
+// --seeds A-B: the same on the cliffs of seeds A to B, one row each, and how many were planned
+// and validated (the planner's robustness; a few minutes).
 //
 // --wheel-torque: the robots' reaction-wheel torque [N m] (default the scenario's 0.02; the
 // paper gives none). With 0.1 N m the 254 m climb's hops can be flown and its simulation
@@ -48,41 +51,25 @@ Phase phase(const std::string& name, const Clock& since, std::string result) {
           static_cast<double>(now.cpu - since.cpu) / CLOCKS_PER_SEC, std::move(result)};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  double goal = 254.0;
-  int seed = 1;
-  bool json = false;
-  double wheel_torque = 0.0;  // 0: the scenario's
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--goal" && i + 1 < argc) {
-      goal = std::atof(argv[++i]);
-    } else if (a == "--seed" && i + 1 < argc) {
-      seed = std::atoi(argv[++i]);
-    } else if (a == "--wheel-torque" && i + 1 < argc) {
-      wheel_torque = std::atof(argv[++i]);
-      if (!(wheel_torque > 0.0)) {
-        std::cerr << "climb_cliff: --wheel-torque must be > 0 N m, got '" << argv[i] << "'\n";
-        return 2;
-      }
-    } else if (a == "--json") {
-      json = true;
-    } else {
-      std::cerr << "climb_cliff: unknown option '" << a
-                << "'\nusage: climb_cliff [--goal M] [--seed N] [--wheel-torque NM] [--json]\n";
-      return 2;
-    }
-  }
-  if (!(goal > 0.0) || goal > 290.0) {
-    std::cerr << "climb_cliff: --goal must be in (0, 290] m on the 300 m cliff, got " << goal
-              << "\n";
-    return 2;
-  }
-  planner::Scenario s = planner::defaultScenario();
-  if (wheel_torque > 0.0) s.robot.wheels.torque_max = wheel_torque;
+// One run of the job on the cliff of \p seed: its phases and what they produced.
+struct Run {
+  int seed{0};
   std::vector<Phase> phases;
+  Phase total;
+  bool planned{false};
+  bool validated{false};
+  double plan_wall{0.0};  // cliff, hop table and plan [s]
+  double height_climbed{0.0};
+  double simulated_height{0.0};
+  std::size_t correction_hops{0};
+  double correction_propellant{0.0};
+  std::size_t replanned_hops{0};
+};
+
+Run run(const planner::Scenario& s, double goal, int seed) {
+  Run out;
+  out.seed = seed;
+  std::vector<Phase>& phases = out.phases;
   const Clock total;
 
   Clock t;
@@ -103,12 +90,12 @@ int main(int argc, char** argv) {
   t = Clock{};
   std::string why;
   const auto start = planner::startStance(s, sites, 0.35, why);
+  planner::PlanResult plan;
   if (start.empty()) {
-    std::cerr << "climb_cliff: no start stance: " << why << "\n";
-    return 3;
+    plan.reason = "no start stance: " + why;
+  } else {
+    plan = planner::planClimb(s, sites, table, start, goal, planner::SearchOptions{}, "propellant");
   }
-  planner::PlanResult plan =
-      planner::planClimb(s, sites, table, start, goal, planner::SearchOptions{}, "propellant");
   std::size_t shot = 0;
   for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
   phases.push_back(phase("plan", t,
@@ -132,32 +119,135 @@ int main(int argc, char** argv) {
                 " (" + std::to_string(sim.replanned_hops) + " hops re-solved before take-off, " +
                 std::to_string(sim.correction_hops) + " correction hops, " +
                 formatNumber(sim.correction_propellant * 1000.0, 4) + " g)"));
-  const Phase all = phase("total", total, "");
-  const bool planned = plan.solved;
+  out.total = phase("total", total, "");
+  out.planned = plan.solved;
+  out.validated = sim.succeeded;
   // Plan + optimise: the cliff, the hop table and the plan; the target counts the simulation
   // (validation) too.
-  const double plan_wall = phases[0].wall_s + phases[1].wall_s + phases[2].wall_s;
+  out.plan_wall = phases[0].wall_s + phases[1].wall_s + phases[2].wall_s;
+  out.height_climbed = plan.plan.totals.height_climbed;
+  out.simulated_height = sim.height;
+  out.correction_hops = sim.correction_hops;
+  out.correction_propellant = sim.correction_propellant;
+  out.replanned_hops = sim.replanned_hops;
+  return out;
+}
+
+nlohmann::ordered_json toJson(const Run& r, double goal) {
+  nlohmann::ordered_json j;
+  j["goal_m"] = goal;
+  j["seed"] = r.seed;
+  for (const Phase& p : r.phases) {
+    j["phases"].push_back(
+        {{"name", p.name}, {"wall_s", p.wall_s}, {"cpu_s", p.cpu_s}, {"result", p.result}});
+  }
+  j["total_wall_s"] = r.total.wall_s;
+  j["total_cpu_s"] = r.total.cpu_s;
+  j["plan_optimise_wall_s"] = r.plan_wall;
+  j["planned"] = r.planned;
+  j["validated"] = r.validated;
+  j["height_climbed_m"] = r.height_climbed;
+  j["simulated_height_m"] = r.simulated_height;
+  j["correction_hops"] = r.correction_hops;
+  j["correction_propellant_kg"] = r.correction_propellant;
+  j["replanned_hops"] = r.replanned_hops;
+  j["target_s"] = 60.0;
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double goal = 254.0;
+  int seed = 1;
+  int seed_last = 0;  // with --seeds: seed to seed_last
+  bool many = false;
+  bool json = false;
+  double wheel_torque = 0.0;  // 0: the scenario's
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--goal" && i + 1 < argc) {
+      goal = std::atof(argv[++i]);
+    } else if (a == "--seed" && i + 1 < argc) {
+      seed = std::atoi(argv[++i]);
+    } else if (a == "--seeds" && i + 1 < argc) {
+      const std::string range = argv[++i];
+      const auto dash = range.find('-');
+      char* end = nullptr;
+      seed = static_cast<int>(std::strtol(range.c_str(), &end, 10));
+      const bool first_ok = dash != std::string::npos && end == range.c_str() + dash;
+      seed_last = first_ok ? static_cast<int>(std::strtol(range.c_str() + dash + 1, &end, 10)) : 0;
+      many = true;
+      if (!first_ok || *end != '\0' || seed_last < seed) {
+        std::cerr << "climb_cliff: --seeds must be A-B with A <= B, got '" << range << "'\n";
+        return 2;
+      }
+    } else if (a == "--wheel-torque" && i + 1 < argc) {
+      wheel_torque = std::atof(argv[++i]);
+      if (!(wheel_torque > 0.0)) {
+        std::cerr << "climb_cliff: --wheel-torque must be > 0 N m, got '" << argv[i] << "'\n";
+        return 2;
+      }
+    } else if (a == "--json") {
+      json = true;
+    } else {
+      std::cerr << "climb_cliff: unknown option '" << a
+                << "'\nusage: climb_cliff [--goal M] [--seed N | --seeds A-B] [--wheel-torque NM] "
+                   "[--json]\n";
+      return 2;
+    }
+  }
+  if (!(goal > 0.0) || goal > 290.0) {
+    std::cerr << "climb_cliff: --goal must be in (0, 290] m on the 300 m cliff, got " << goal
+              << "\n";
+    return 2;
+  }
+  planner::Scenario s = planner::defaultScenario();
+  if (wheel_torque > 0.0) s.robot.wheels.torque_max = wheel_torque;
+  if (many) {
+    // The planner's robustness: one row per cliff.
+    nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+    int planned = 0, validated = 0;
+    if (!json) {
+      std::printf("Plan, optimise and validate %.0f m of 4 robots on the cliffs of seeds %d-%d\n",
+                  goal, seed, seed_last);
+      std::printf("%4s %9s %9s %9s  %s\n", "seed", "plan [s]", "sim [s]", "total [s]", "result");
+    }
+    for (int k = seed; k <= seed_last; ++k) {
+      const Run r = run(s, goal, k);
+      planned += r.planned;
+      validated += r.validated;
+      if (json) {
+        runs.push_back(toJson(r, goal));
+        continue;
+      }
+      const std::string& result = !r.planned ? r.phases[2].result : r.phases[3].result;
+      std::printf("%4d %9.2f %9.2f %9.2f  %s\n", k, r.phases[2].wall_s, r.phases[3].wall_s,
+                  r.total.wall_s, result.c_str());
+      std::fflush(stdout);
+    }
+    const int n = seed_last - seed + 1;
+    if (json) {
+      nlohmann::ordered_json j;
+      j["goal_m"] = goal;
+      j["runs"] = runs;
+      j["cliffs"] = n;
+      j["planned"] = planned;
+      j["validated"] = validated;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::printf("%d of %d cliffs planned, %d validated\n", planned, n, validated);
+    }
+    return 0;
+  }
+  const Run r = run(s, goal, seed);
+  const std::vector<Phase>& phases = r.phases;
+  const Phase& all = r.total;
+  const bool planned = r.planned;
+  const double plan_wall = r.plan_wall;
 
   if (json) {
-    nlohmann::ordered_json j;
-    j["goal_m"] = goal;
-    j["seed"] = seed;
-    for (const Phase& p : phases) {
-      j["phases"].push_back(
-          {{"name", p.name}, {"wall_s", p.wall_s}, {"cpu_s", p.cpu_s}, {"result", p.result}});
-    }
-    j["total_wall_s"] = all.wall_s;
-    j["total_cpu_s"] = all.cpu_s;
-    j["plan_optimise_wall_s"] = plan_wall;
-    j["planned"] = planned;
-    j["validated"] = sim.succeeded;
-    j["height_climbed_m"] = plan.plan.totals.height_climbed;
-    j["simulated_height_m"] = sim.height;
-    j["correction_hops"] = sim.correction_hops;
-    j["correction_propellant_kg"] = sim.correction_propellant;
-    j["replanned_hops"] = sim.replanned_hops;
-    j["target_s"] = 60.0;
-    std::cout << j.dump(2) << "\n";
+    std::cout << toJson(r, goal).dump(2) << "\n";
   } else {
     std::printf("Plan, optimise and validate %.0f m of 4 robots on the default cliff (seed %d)\n",
                 goal, seed);
@@ -169,10 +259,10 @@ int main(int argc, char** argv) {
         "%-12s %9.2f %9.2f  target 60 s on one core for plan + optimise + validate: plan + "
         "optimise %.1f s, %s; validation %s\n",
         "total", all.wall_s, all.cpu_s, plan_wall,
-        planned && sim.succeeded && all.wall_s <= 60.0 ? "met"
-        : planned && plan_wall <= 60.0                 ? "within it"
-                                                       : "not met",
-        sim.succeeded ? "succeeds" : "fails (docs/planner.md, \"Not yet\")");
+        planned && r.validated && all.wall_s <= 60.0 ? "met"
+        : planned && plan_wall <= 60.0               ? "within it"
+                                                     : "not met",
+        r.validated ? "succeeds" : "fails (docs/planner.md, \"Not yet\")");
   }
   return planned ? 0 : 3;
 }
