@@ -33,7 +33,9 @@ if(CLIFFHOP_BUILD_APPS)
   add_test(NAME cli.tests
     COMMAND ${CMAKE_COMMAND} -E env CLIFFHOP=$<TARGET_FILE:cliffhop>
       bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_tests.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.tests PROPERTIES TIMEOUT 300)
+  # A guard against a hang, not a speed target: 30 s in Release, 161 s alone under ASan, and
+  # past 300 s under ASan beside clang-tidy on this 2-core machine.
+  set_tests_properties(cli.tests PROPERTIES TIMEOUT 900)
 endif()
 
 # Browser tests: the pages the command writes, opened in Debian's headless Chromium through
