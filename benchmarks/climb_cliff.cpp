@@ -171,15 +171,10 @@ int main(int argc, char** argv) {
     } else if (a == "--seed" && i + 1 < argc) {
       seed = std::atoi(argv[++i]);
     } else if (a == "--seeds" && i + 1 < argc) {
-      const std::string range = argv[++i];
-      const auto dash = range.find('-');
-      char* end = nullptr;
-      seed = static_cast<int>(std::strtol(range.c_str(), &end, 10));
-      const bool first_ok = dash != std::string::npos && end == range.c_str() + dash;
-      seed_last = first_ok ? static_cast<int>(std::strtol(range.c_str() + dash + 1, &end, 10)) : 0;
+      char extra = 0;
       many = true;
-      if (!first_ok || *end != '\0' || seed_last < seed) {
-        std::cerr << "climb_cliff: --seeds must be A-B with A <= B, got '" << range << "'\n";
+      if (std::sscanf(argv[++i], "%d-%d%c", &seed, &seed_last, &extra) != 2 || seed_last < seed) {
+        std::cerr << "climb_cliff: --seeds must be A-B with A <= B, got '" << argv[i] << "'\n";
         return 2;
       }
     } else if (a == "--wheel-torque" && i + 1 < argc) {
@@ -241,10 +236,6 @@ int main(int argc, char** argv) {
     return 0;
   }
   const Run r = run(s, goal, seed);
-  const std::vector<Phase>& phases = r.phases;
-  const Phase& all = r.total;
-  const bool planned = r.planned;
-  const double plan_wall = r.plan_wall;
 
   if (json) {
     std::cout << toJson(r, goal).dump(2) << "\n";
@@ -252,17 +243,17 @@ int main(int argc, char** argv) {
     std::printf("Plan, optimise and validate %.0f m of 4 robots on the default cliff (seed %d)\n",
                 goal, seed);
     std::printf("%-12s %9s %9s  %s\n", "phase", "wall [s]", "cpu [s]", "result");
-    for (const Phase& p : phases) {
+    for (const Phase& p : r.phases) {
       std::printf("%-12s %9.2f %9.2f  %s\n", p.name.c_str(), p.wall_s, p.cpu_s, p.result.c_str());
     }
     std::printf(
         "%-12s %9.2f %9.2f  target 60 s on one core for plan + optimise + validate: plan + "
         "optimise %.1f s, %s; validation %s\n",
-        "total", all.wall_s, all.cpu_s, plan_wall,
-        planned && r.validated && all.wall_s <= 60.0 ? "met"
-        : planned && plan_wall <= 60.0               ? "within it"
-                                                     : "not met",
+        "total", r.total.wall_s, r.total.cpu_s, r.plan_wall,
+        r.planned && r.validated && r.total.wall_s <= 60.0 ? "met"
+        : r.planned && r.plan_wall <= 60.0                 ? "within it"
+                                                           : "not met",
         r.validated ? "succeeds" : "fails (docs/planner.md, \"Not yet\")");
   }
-  return planned ? 0 : 3;
+  return r.planned ? 0 : 3;
 }
