@@ -182,6 +182,7 @@ HopSolution optimizeHopAtMesh(const HopRequest& request, const HopOptimizerOptio
 
 HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& options) {
   HopSolution full = optimizeHopAtMesh(request, options);
+  // No nodes: refused before any solve (precheckHop), which no throttle helps.
   const bool failed =
       full.status == HopStatus::kInfeasible || full.status == HopStatus::kNotConverged;
   if (!failed || !options.throttle_fallback || !options.mesh.full_thrust || full.nodes.empty()) {
@@ -191,9 +192,7 @@ HopSolution optimizeHop(const HopRequest& request, const HopOptimizerOptions& op
   // them to turn the thrust, a throttled one may be long enough.
   HopOptimizerOptions throttled = options;
   throttled.mesh.full_thrust = false;
-  // From Ipopt's usual cold start: the rocket-equation guess that warm-starts a full-thrust hop
-  // is what failed.
-  throttled.warm_start = false;
+  throttled.warm_start = false;  // the warm start's guess is the full-thrust burn that failed
   HopSolution t = optimizeHopAtMesh(request, throttled);
   t.iterations += full.iterations;
   t.solve_time_s += full.solve_time_s;

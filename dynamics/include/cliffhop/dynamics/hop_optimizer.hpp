@@ -23,9 +23,9 @@ struct HopOptimizerOptions {
   double warm_mu_init{1e-8};  ///< initial barrier parameter of the warm start
   int warm_iterations{20};    ///< iterations the warm start may take before the cold start
   /// When no full-thrust hop meets the limits (HopMesh::full_thrust), solve again with the
-  /// thrust's magnitude free: a throttled burn is longer, and gives the wheels the time to turn
-  /// the thrust that a full-thrust burn is too short for (the hops round rock of a light robot,
-  /// whose full-thrust burns are short). Bang-bang is optimal only where it is feasible.
+  /// thrust's magnitude free, from a cold start: a throttled burn is longer, long enough for the
+  /// wheels to turn the thrust round rock where a light robot's full-thrust burn is too short.
+  /// Bang-bang is optimal only where it is feasible.
   bool throttle_fallback{true};
 };
 
