@@ -16,7 +16,7 @@ add_executable(cliffhop
   cliffhop/reproduce.cpp
   cliffhop/replay.cpp
   cliffhop/web_page.cpp)
-target_link_libraries(cliffhop PRIVATE cliffhop::planner CLI11::CLI11 cliffhop::build_flags)
+target_link_libraries(cliffhop PRIVATE cliffhop::cliffhop CLI11::CLI11 cliffhop::build_flags)
 # The web pages the command writes (simulate --html): bundles of cliffhop/web, built with npm
 # and esbuild and embedded into the binary (cmake/CliffhopWeb.cmake).
 include(CliffhopWeb)

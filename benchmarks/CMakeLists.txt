@@ -10,14 +10,14 @@ function(cliffhop_add_benchmark)
 endfunction()
 
 cliffhop_add_benchmark(NAME bench_scenario SOURCES bench_scenario.cpp LIBS cliffhop::planner)
-cliffhop_add_benchmark(NAME bench_montecarlo SOURCES bench_montecarlo.cpp LIBS cliffhop::planner)
+cliffhop_add_benchmark(NAME bench_montecarlo SOURCES bench_montecarlo.cpp LIBS cliffhop::analysis)
 cliffhop_add_benchmark(NAME bench_integrator
   SOURCES bench_integrator.cpp bench_integrator_cliffhop.cpp bench_integrator_odeint.cpp
   LIBS cliffhop::dynamics)
 cliffhop_add_benchmark(NAME bench_terrain_physics SOURCES bench_terrain_physics.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_terrain SOURCES bench_terrain.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_hop SOURCES bench_hop.cpp LIBS cliffhop::dynamics)
-cliffhop_add_benchmark(NAME bench_simulate SOURCES bench_simulate.cpp LIBS cliffhop::planner)
+cliffhop_add_benchmark(NAME bench_simulate SOURCES bench_simulate.cpp LIBS cliffhop::simulation)
 cliffhop_add_benchmark(NAME bench_planners SOURCES bench_planners.cpp LIBS cliffhop::planner)
 
 # The planners' ompl::tools::Benchmark logs load in Planner Arena (ompl_benchmark_statistics,
@@ -33,7 +33,7 @@ endif()
 # The main job's 60 s target (plan, optimise and validate 254 m on the default cliff): one run
 # of 30-60 s, not a Google Benchmark (benchmarks/run runs it once).
 add_executable(climb_cliff climb_cliff.cpp)
-target_link_libraries(climb_cliff PRIVATE cliffhop::planner nlohmann_json::nlohmann_json
+target_link_libraries(climb_cliff PRIVATE cliffhop::simulation nlohmann_json::nlohmann_json
   cliffhop::build_flags)
 
 # benchmarks/run's table on a few tiny real runs (benchmarks/test_table.sh): its sections, rows

@@ -7,14 +7,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "cliffhop/analysis/montecarlo.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
 #include "cliffhop/core/random.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
-#include "cliffhop/planner/tether_load_model.hpp"
 
 namespace {
 
 using namespace cliffhop;
 using namespace cliffhop::planner;
+using namespace cliffhop::analysis;
 
 const SharedLoadModel& marsShared() {
   static const SharedLoadModel m(3.0, 3.71);

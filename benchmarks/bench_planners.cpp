@@ -79,16 +79,14 @@ int main(int argc, char** argv) {
   std::vector<Climb> climbs;
   const auto wall = [&](double goal) {
     return std::make_unique<planner::FlatWallSites>(
-        -1.0, 2.5, -0.5, goal + 3.0, 0.05,
-        dynamics::GripCapacity::isotropic(30.0 * s.microspines.capacity_mean,
-                                          s.microspines.pull_off_fraction));
+        planner::flatWallFor(s, 30.0, goal + 3.0, 0.05));
   };
   climbs.push_back({"flat wall 1.5 m", wall(1.5), 1.5});
   climbs.push_back({"flat wall 5 m", wall(5.0), 5.0});
   {
     terrain::CliffParams cp;
-    cp.width = 20.0;
-    cp.height = 30.0;
+    cp.width_m = 20.0;
+    cp.height_m = 30.0;
     std::cerr << "bench_planners: generating a 20 m x 30 m cliff ...\n";
     auto t = std::make_shared<const terrain::Terrain>(terrain::generateCliff(cp, s.microspines));
     climbs.push_back({"cliff 3 m",

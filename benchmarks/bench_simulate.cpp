@@ -5,12 +5,13 @@
 // back). Timed in real time: the rate is per wall-clock second.
 #include <benchmark/benchmark.h>
 
-#include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 
 namespace {
 
 using namespace cliffhop::planner;
+using namespace cliffhop::simulation;
 
 const Plan& fortyHops() {
   static const Plan plan = [] {
@@ -36,7 +37,7 @@ void run(benchmark::State& state, const SimulationOptions& o) {
   double sim_s = 0.0;
   std::int64_t steps = 0, segments = 0;
   for (auto _ : state) {
-    const ClimbSimulation sim = simulateClimb(plan, o);
+    const SimulationResult sim = simulateClimb(plan, o);
     if (!sim.succeeded) state.SkipWithError(sim.message.c_str());
     sim_s += sim.time;
     steps = sim.steps;

@@ -23,10 +23,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/stance_search.hpp"
 #include "cliffhop/planner/terrain_sites.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 #include "cliffhop/terrain/cliff.hpp"
 
 namespace {
@@ -99,18 +99,18 @@ Run run(const planner::Scenario& s, double goal, int seed) {
   std::size_t shot = 0;
   for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
   phases.push_back(phase("plan", t,
-                         plan.solved ? std::to_string(plan.plan.hops.size()) + " hops (" +
-                                           std::to_string(shot) + " by the shooting, " +
-                                           std::to_string(plan.repairs) + " replanned round)"
-                                     : "not solved: " + plan.reason));
+                         plan.solved() ? std::to_string(plan.plan.hops.size()) + " hops (" +
+                                             std::to_string(shot) + " by the shooting, " +
+                                             std::to_string(plan.repairs) + " replanned round)"
+                                       : "not solved: " + plan.reason));
 
   t = Clock{};
-  planner::ClimbSimulation sim;
-  if (plan.solved) {
-    planner::SimulationOptions so;
+  simulation::SimulationResult sim;
+  if (plan.solved()) {
+    simulation::SimulationOptions so;
     so.sites = &sites;
     so.sample_interval = 0.0;
-    sim = planner::simulateClimb(plan.plan, so);
+    sim = simulation::simulateClimb(plan.plan, so);
   }
   phases.push_back(
       phase("simulation", t,
@@ -120,7 +120,7 @@ Run run(const planner::Scenario& s, double goal, int seed) {
                 std::to_string(sim.correction_hops) + " correction hops, " +
                 formatNumber(sim.correction_propellant * 1000.0, 4) + " g)"));
   out.total = phase("total", total, "");
-  out.planned = plan.solved;
+  out.planned = plan.solved();
   out.validated = sim.succeeded;
   // Plan + optimise: the cliff, the hop table and the plan; the target counts the simulation
   // (validation) too.

@@ -8,6 +8,7 @@ function(cliffhop_add_tests)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock
     cliffhop::build_flags)
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${T_NAME} PRIVATE
     CLIFFHOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CLIFFHOP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
@@ -27,6 +28,15 @@ cliffhop_add_tests(NAME test_dynamics SOURCES ${DYNAMICS_TESTS} LIBS cliffhop::d
 
 file(GLOB PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planner/test_*.cpp)
 cliffhop_add_tests(NAME test_planner SOURCES ${PLANNER_TESTS} LIBS cliffhop::planner)
+
+file(GLOB SIMULATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/simulation/test_*.cpp)
+cliffhop_add_tests(NAME test_simulation SOURCES ${SIMULATION_TESTS} LIBS cliffhop::simulation)
+
+file(GLOB ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test_*.cpp)
+cliffhop_add_tests(NAME test_analysis SOURCES ${ANALYSIS_TESTS} LIBS cliffhop::analysis)
+
+file(GLOB API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/test_*.cpp)
+cliffhop_add_tests(NAME test_api SOURCES ${API_TESTS} LIBS cliffhop::cliffhop)
 
 # The command as a user runs it: exit codes, messages, JSON round trip.
 if(CLIFFHOP_BUILD_APPS)

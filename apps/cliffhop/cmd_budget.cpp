@@ -1,7 +1,7 @@
 // `cliffhop budget`: how far the formation climbs on the propellant it carries, and how long
 // it takes, for the paper's fixed gait; counted as the paper does and with each hop at the
 // robot's actual mass; then the gait (hop rise, throttle, robots hopping at once) that climbs
-// highest within the stances' constraints (planner/gait_optimizer.hpp), and why.
+// highest within the stances' constraints (analysis/gait_optimizer.hpp), and why.
 
 #include <array>
 #include <cmath>
@@ -10,17 +10,17 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cliffhop/analysis/budget.hpp"
+#include "cliffhop/analysis/gait_optimizer.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/planner/budget.hpp"
-#include "cliffhop/planner/gait_optimizer.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
 namespace {
 
-nlohmann::ordered_json toJson(const planner::ClimbBudget& b) {
+nlohmann::ordered_json toJson(const analysis::ClimbBudget& b) {
   nlohmann::ordered_json j;
   j["feasible"] = b.feasible;
   if (!b.feasible) j["reason"] = b.reason;
@@ -35,7 +35,7 @@ nlohmann::ordered_json toJson(const planner::ClimbBudget& b) {
   return j;
 }
 
-nlohmann::ordered_json toJson(const planner::GaitChoice& c) {
+nlohmann::ordered_json toJson(const analysis::GaitChoice& c) {
   nlohmann::ordered_json j;
   j["feasible"] = c.budget.feasible;
   if (!c.budget.feasible) j["reason"] = c.budget.reason;
@@ -51,19 +51,19 @@ nlohmann::ordered_json toJson(const planner::GaitChoice& c) {
   j["propellant_left_kg"] = c.budget.propellant_left;
   j["final_mass_kg"] = c.budget.final_mass;
   j["rise_bound_m"] = c.bound.rise_max;
-  j["rise_bound_limit"] = planner::toString(c.bound.limit);
+  j["rise_bound_limit"] = analysis::toString(c.bound.limit);
   j["rise_bound_reason"] = c.bound.reason;
   j["rise_bound_at_rest_m"] = c.bound.rise_max_at_rest;
-  j["rise_bound_at_rest_limit"] = planner::toString(c.bound.limit_at_rest);
+  j["rise_bound_at_rest_limit"] = analysis::toString(c.bound.limit_at_rest);
   if (c.budget.feasible) {
     j["contingency_margin"] = c.round.contingency_margin;
     j["equilibrium_margin"] = c.round.equilibrium_margin;
   }
   nlohmann::ordered_json binding = nlohmann::ordered_json::array();
   nlohmann::ordered_json words = nlohmann::ordered_json::array();
-  for (planner::GaitLimit l : c.binding) {
-    binding.push_back(planner::toString(l));
-    words.push_back(planner::describe(l));
+  for (analysis::GaitLimit l : c.binding) {
+    binding.push_back(analysis::toString(l));
+    words.push_back(analysis::describe(l));
   }
   j["binding"] = binding;
   j["binding_text"] = words;
@@ -88,9 +88,9 @@ std::string farther(double gain, double fraction) {
 }
 
 /// The optimised gait for people: one row per hop_at_once, the choice, and why.
-void printOptimum(const planner::Scenario& s, double propellant, const planner::GaitOptions& given,
-                  const planner::ClimbBudget& paper_count, const planner::GaitOptimum& opt,
-                  const planner::GaitSearchOptions& so) {
+void printOptimum(const planner::Scenario& s, double propellant, const analysis::GaitOptions& given,
+                  const analysis::ClimbBudget& paper_count, const analysis::GaitOptimum& opt,
+                  const analysis::GaitSearchOptions& so) {
   std::cout << "\nOptimised gait (NLopt over hop rise and throttle for each hop-at-once, each hop "
                "at the robot's mass; every stance checked on the flat wall, "
             << formatNumber(so.wall_spines, 4) << " spines per grip"
@@ -101,17 +101,17 @@ void printOptimum(const planner::Scenario& s, double propellant, const planner::
             << "):\n";
   Table t({"at once", "rise bound [m]", "limited by", "rise [m]", "throttle", "climb [m]",
            "time [s]", "contingency margin"});
-  for (const planner::GaitChoice& c : opt.per_gait) {
+  for (const analysis::GaitChoice& c : opt.per_gait) {
     const bool chosen =
         opt.feasible &&
         &c == &opt.per_gait[static_cast<std::size_t>(opt.best.gait.hop_at_once - 1)];
     if (!c.budget.feasible) {
       t.add({std::to_string(c.gait.hop_at_once), formatNumber(c.bound.rise_max, 5),
-             planner::toString(c.bound.limit), "-", "-", "-", "-", "-"});
+             analysis::toString(c.bound.limit), "-", "-", "-", "-", "-"});
       continue;
     }
     t.add({std::to_string(c.gait.hop_at_once) + (chosen ? " *" : ""),
-           formatNumber(c.bound.rise_max, 5), planner::toString(c.bound.limit),
+           formatNumber(c.bound.rise_max, 5), analysis::toString(c.bound.limit),
            formatNumber(c.gait.hop_rise, 5), formatNumber(c.gait.throttle, 4),
            formatNumber(c.budget.climb, 5), formatNumber(c.budget.time, 5),
            margin(c.round.contingency_margin)});
@@ -129,7 +129,7 @@ void printOptimum(const planner::Scenario& s, double propellant, const planner::
     std::cout << "No gait climbs: " << opt.reason << "\n";
     return;
   }
-  const planner::GaitChoice& b = opt.best;
+  const analysis::GaitChoice& b = opt.best;
   std::cout << "Best: " << b.gait.hop_at_once << " at a time, hops of "
             << formatNumber(b.gait.hop_rise, 4) << " m at throttle "
             << formatNumber(b.gait.throttle, 4) << ": " << formatNumber(b.budget.climb, 5)
@@ -146,9 +146,9 @@ void printOptimum(const planner::Scenario& s, double propellant, const planner::
               << " the paper's count (" << formatNumber(paper_count.climb, 5) << " m)";
   }
   std::cout << ".\nBinding at the optimum:\n";
-  for (planner::GaitLimit l : b.binding) {
-    std::cout << "  - " << planner::describe(l);
-    if (l == b.bound.limit && l != planner::GaitLimit::kThrustLimit) {
+  for (analysis::GaitLimit l : b.binding) {
+    std::cout << "  - " << analysis::describe(l);
+    if (l == b.bound.limit && l != analysis::GaitLimit::kThrustLimit) {
       std::cout << " (beyond " << formatNumber(b.bound.rise_max, 5) << " m: " << b.bound.reason
                 << ")";
     }
@@ -157,7 +157,7 @@ void printOptimum(const planner::Scenario& s, double propellant, const planner::
   if (b.bound.rise_max_at_rest > b.bound.rise_max + 1e-3) {
     std::cout << "  At rest (nobody slipping) the stances would hold up to "
               << formatNumber(b.bound.rise_max_at_rest, 5) << " m ("
-              << planner::toString(b.bound.limit_at_rest) << ").\n";
+              << analysis::toString(b.bound.limit_at_rest) << ").\n";
   }
   // Why: the burn-coast cost per metre and the gravity loss.
   const double m0 = s.robot.dryMass() + propellant;
@@ -199,10 +199,10 @@ Runner addBudgetCommand(CLI::App& app) {
     CommonOptions common;
     RobotOverrides robot;
     std::optional<double> propellant;
-    planner::GaitOptions gait;
+    analysis::GaitOptions gait;
     std::string accounting{"first-hop"};
     bool no_optimise{false};
-    planner::GaitSearchOptions search;
+    analysis::GaitSearchOptions search;
   };
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -247,16 +247,16 @@ Runner addBudgetCommand(CLI::App& app) {
     applyRobotOverrides(o->robot, s);
     const double propellant = o->propellant.value_or(s.robot.propellant);
     checkOption("--propellant-kg", propellant, Bounds::nonNegative(), "kg");
-    planner::GaitOptions paper = o->gait;
-    paper.accounting = planner::PropellantAccounting::kFirstHop;
-    planner::GaitOptions aware = o->gait;
-    aware.accounting = planner::PropellantAccounting::kMassAware;
-    planner::ClimbBudget a, b;
-    planner::GaitOptimum opt;
+    analysis::GaitOptions paper = o->gait;
+    paper.accounting = analysis::PropellantAccounting::kFirstHop;
+    analysis::GaitOptions aware = o->gait;
+    aware.accounting = analysis::PropellantAccounting::kMassAware;
+    analysis::ClimbBudget a, b;
+    analysis::GaitOptimum opt;
     try {
-      a = planner::fixedGaitBudget(s, propellant, paper);
-      b = planner::fixedGaitBudget(s, propellant, aware);
-      if (!o->no_optimise) opt = planner::optimiseGait(s, propellant, o->gait, o->search);
+      a = analysis::fixedGaitBudget(s, propellant, paper);
+      b = analysis::fixedGaitBudget(s, propellant, aware);
+      if (!o->no_optimise) opt = analysis::optimiseGait(s, propellant, o->gait, o->search);
     } catch (const InputError& e) {
       const std::string key = e.key() == "hop_rise_m"               ? "--hop-rise"
                               : e.key() == "hop_at_once"            ? "--hop-at-once"
@@ -268,7 +268,7 @@ Runner addBudgetCommand(CLI::App& app) {
       throw InputError(e.detail(), key);
     }
     const bool mass_aware = o->accounting == "mass-aware";
-    const planner::ClimbBudget& head = mass_aware ? b : a;
+    const analysis::ClimbBudget& head = mass_aware ? b : a;
     if (o->common.json) {
       nlohmann::ordered_json j = toJson(head);
       j["accounting"] = o->accounting;
@@ -292,9 +292,9 @@ Runner addBudgetCommand(CLI::App& app) {
           // Over the given gait counted as the optimum is (mass-aware), and over the
           // paper's count (every hop at the first hop's cost).
           j["gain_m"] = opt.gain;
-          j["gain_pct"] = 100.0 * opt.gain_fraction;
+          j["gain_percent"] = 100.0 * opt.gain_fraction;
           j["gain_over_first_hop_count_m"] = opt.best.budget.climb - a.climb;
-          j["gain_over_first_hop_count_pct"] =
+          j["gain_over_first_hop_count_percent"] =
               a.climb > 0.0 ? 100.0 * (opt.best.budget.climb / a.climb - 1.0) : 0.0;
         } else {
           j["optimised"] = nullptr;

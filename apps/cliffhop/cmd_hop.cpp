@@ -145,12 +145,12 @@ Runner addHopCommand(CLI::App& app) {
       j["touchdown_speed_m_s"] = primary.touchdown_speed;
       j["impulsive_bound_kg"] = primary.impulsive_bound;
       j["iterations"] = primary.iterations;
-      j["solve_time_s"] = primary.solve_time_s;
+      j["wall_time_s"] = primary.solve_time_s;
       if (other) {
         j["cross_check"] = {{"solver", other->solver},
                             {"status", dynamics::toString(other->status)},
                             {"propellant_kg", other->propellant},
-                            {"solve_time_s", other->solve_time_s},
+                            {"wall_time_s", other->solve_time_s},
                             {"difference_percent", percent(other->propellant, primary.propellant)}};
       }
       if (closed) {

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cliffhop/analysis/montecarlo.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/body.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
-#include "cliffhop/planner/tether_load_model.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -71,7 +71,7 @@ std::vector<int> parseList(const std::string& text, const std::string& option) {
   return out;
 }
 
-std::string csvOf(const planner::MonteCarloResult& r) {
+std::string csvOf(const analysis::MonteCarloResult& r) {
   std::ostringstream out;
   out << "robots,failing,spines,trials,failures,p_fail,ci_low,ci_high\n";
   for (const auto& f : r.rows) {
@@ -82,21 +82,21 @@ std::string csvOf(const planner::MonteCarloResult& r) {
   return out.str();
 }
 
-nlohmann::ordered_json capacityJson(const planner::CapacityDistribution& d) {
+nlohmann::ordered_json capacityJson(const analysis::CapacityDistribution& d) {
   nlohmann::ordered_json j;
   j["name"] = d.name();
   switch (d.kind) {
-    case planner::CapacityDistribution::Kind::kUniform:
+    case analysis::CapacityDistribution::Kind::kUniform:
       j["lo_n"] = d.lo;
       j["hi_n"] = d.hi;
       break;
-    case planner::CapacityDistribution::Kind::kNormal:
+    case analysis::CapacityDistribution::Kind::kNormal:
       j["mean_n"] = d.mean;
       j["sd_n"] = d.sd;
       j["lo_n"] = d.lo;
       j["hi_n"] = d.hi;
       break;
-    case planner::CapacityDistribution::Kind::kFixed:
+    case analysis::CapacityDistribution::Kind::kFixed:
       j["value_n"] = d.mean;
       break;
   }
@@ -175,7 +175,7 @@ Runner addMonteCarloCommand(CLI::App& app) {
       }
       scenario.body = *body;
     }
-    planner::MonteCarloOptions mc = planner::monteCarloOptionsFor(scenario);
+    analysis::MonteCarloOptions mc = analysis::monteCarloOptionsFor(scenario);
     mc.robots = parseList(opts->robots, "--robots");
     mc.failing = parseList(opts->failing, "--failing");
     mc.spines = parseList(opts->spines, "--spines");
@@ -184,32 +184,33 @@ Runner addMonteCarloCommand(CLI::App& app) {
     mc.threads = opts->threads;
     const auto& spines = scenario.microspines;
     if (opts->capacity == "uniform") {
-      mc.capacity = planner::CapacityDistribution::uniform(spines.capacity.lo, spines.capacity.hi);
+      mc.capacity = analysis::CapacityDistribution::uniform(spines.capacity.lo, spines.capacity.hi);
     } else if (opts->capacity == "normal") {
-      mc.capacity = planner::CapacityDistribution::normal(spines.capacity_mean, opts->capacity_sd,
-                                                          spines.capacity.lo, spines.capacity.hi);
+      mc.capacity = analysis::CapacityDistribution::normal(spines.capacity_mean, opts->capacity_sd,
+                                                           spines.capacity.lo, spines.capacity.hi);
     } else if (opts->capacity == "fixed") {
-      mc.capacity = planner::CapacityDistribution::fixed(spines.capacity_mean);
+      mc.capacity = analysis::CapacityDistribution::fixed(spines.capacity_mean);
     } else {
       throw InputError("must be one of uniform, normal, fixed, got '" + opts->capacity + "'",
                        "--capacity");
     }
 
-    std::unique_ptr<planner::LoadModel> model;
-    planner::MonteCarloResult result;
+    std::unique_ptr<analysis::LoadModel> model;
+    analysis::MonteCarloResult result;
     try {
-      planner::TetherLoadOptions tether_options;
+      analysis::TetherLoadOptions tether_options;
       if (opts->grip == "hooks") {
-        tether_options.grip = planner::GripDirections::kHooks;
+        tether_options.grip = analysis::GripDirections::kHooks;
       } else if (opts->grip != "isotropic") {
         throw InputError("must be isotropic or hooks, got '" + opts->grip + "'", "grip");
       }
       model = opts->model == "tethered" || opts->model == "dynamic"
-                  ? planner::makeTetherLoadModel(opts->model, scenario, tether_options)
-                  : planner::makeLoadModel(opts->model, scenario);
+                  ? analysis::makeTetherLoadModel(opts->model, scenario, tether_options)
+                  : analysis::makeLoadModel(opts->model, scenario);
       mc.validate();
       Progress progress("montecarlo");
-      result = planner::runMonteCarlo(mc, *model, [&](double f) { progress(f); });
+      result =
+          analysis::runMonteCarlo(mc, *model, [&](double f, const std::string&) { progress(f); });
     } catch (const InputError& e) {
       // Name the command-line option, not the library's field.
       std::string key = e.key();

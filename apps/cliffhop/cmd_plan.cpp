@@ -8,13 +8,9 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cliffhop/cliffhop.hpp"
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/plan.hpp"
-#include "cliffhop/planner/stance_search.hpp"
-#include "cliffhop/planner/terrain_sites.hpp"
-#include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
@@ -23,7 +19,7 @@ Runner addPlanCommand(CLI::App& app) {
   struct Options {
     CommonOptions common;
     double goal_height{10.0};
-    std::string planner{"fixed-gait"};
+    std::string planner{"auto"};
     std::string objective{"propellant"};
     int hop_at_once{1};
     double hop_rise{1.27};
@@ -51,12 +47,14 @@ Runner addPlanCommand(CLI::App& app) {
                   "height every robot must reach above the start [m]")
       ->capture_default_str();
   sub->add_option("--planner", o->planner,
+                  "auto (fixed-gait on the flat wall, stance-search on a --terrain), "
                   "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up), "
                   "stance-search (ours: weighted A* over grip-site stances in segments of "
                   "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
                   "control planners on the same problem, a hop being a control: rrt, kpiece, "
                   "sst, est, pdst (they sample hops; expect them to reach a few metres)")
-      ->check(CLI::IsMember({"fixed-gait", "stance-search", "rrt", "kpiece", "sst", "est", "pdst"}))
+      ->check(CLI::IsMember(
+          {"auto", "fixed-gait", "stance-search", "rrt", "kpiece", "sst", "est", "pdst"}))
       ->capture_default_str();
   sub->add_option("--terrain", o->terrain,
                   "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
@@ -97,101 +95,96 @@ Runner addPlanCommand(CLI::App& app) {
                 "also require every stance to survive the snatch of a fall (slower)");
   sub->add_option("--out", o->out, "write the plan (JSON) here, for cliffhop simulate");
 
-  return [o]() {
+  return [o, sub]() {
     planner::Scenario s = resolveScenario(o->common);
-    checkOption("--goal-height", o->goal_height, Bounds::positive(), "m");
-    checkOption("--wall-spines", o->wall_spines, Bounds::positive(), "spines");
-    const double wall_top = o->wall_height > 0.0 ? o->wall_height : o->goal_height + 5.0;
-    checkOption("--wall-height", wall_top, Bounds::positive(), "m");
-
-    checkOption("--site-radius", o->site_radius, Bounds::positive(), "m");
-    const double shear = o->wall_spines * s.microspines.capacity_mean;
-    std::unique_ptr<planner::SiteSource> sites;
-    if (o->terrain.empty()) {
-      double x_min = 0.0, x_max = 0.0, z_min = 0.0;
-      for (const auto& p : s.formation.positions) {
-        x_min = std::min(x_min, p.x());
-        x_max = std::max(x_max, p.x());
-        z_min = std::min(z_min, p.z());
+    // The scenario's `plan:` section gives the request; a flag given overrides its field.
+    planner::PlanRequest req = s.plan;
+    const auto given = [&](const char* flag) { return sub->count(flag) > 0; };
+    if (given("--goal-height")) req.goal_height_m = o->goal_height;
+    if (given("--planner")) {
+      for (const auto& c : planner::kPlannerKindNames) {
+        if (c.name == o->planner) req.planner = c.value;
       }
-      // Sites every 1 cm for the fixed gait (its hops land where it says), every 5 cm for the
-      // search (each expansion ranks every site within reach).
-      const double spacing = o->planner == "fixed-gait" ? 0.01 : 0.05;
-      sites = std::make_unique<planner::FlatWallSites>(
-          x_min - 1.0, x_max + 1.0, z_min - 0.5, wall_top, spacing,
-          dynamics::GripCapacity::isotropic(shear, s.microspines.pull_off_fraction));
-    } else {
-      auto t = std::make_shared<const terrain::Terrain>(
-          terrain::Terrain::load(o->terrain, s.microspines));
-      sites = std::make_unique<planner::TerrainSites>(t, s.robot.mass, s.robot.radius(),
-                                                      s.body.surface_gravity);
     }
+    if (given("--objective")) {
+      for (const auto& c : planner::kPlanObjectiveNames) {
+        if (c.name == o->objective) req.objective = c.value;
+      }
+    }
+    if (given("--weights")) {
+      if (req.objective != planner::PlanObjective::weighted) {
+        throw InputError(
+            "--weights needs --objective weighted, got --objective " + req.objectiveName(),
+            "--weights");
+      }
+      req.weight_propellant_per_kg = o->weights[0];
+      req.weight_time_per_s = o->weights[1];
+      req.weight_risk = o->weights[2];
+    } else if (given("--objective") && req.objective == planner::PlanObjective::weighted) {
+      throw InputError("--objective weighted needs --weights P,T,R (three numbers)", "--weights");
+    }
+    if (given("--hop-at-once")) req.hop_at_once = o->hop_at_once;
+    if (given("--hop-rise")) req.hop_rise_m = o->hop_rise;
+    if (given("--site-radius")) req.site_radius_m = o->site_radius;
+    if (given("--time-limit")) req.time_limit_s = o->time_limit;
+    if (given("--horizon")) req.horizon_m = o->horizon;
+    if (given("--heuristic-weight")) req.heuristic_weight = o->heuristic_weight;
+    if (given("--dynamic-catch")) req.dynamic_catch = o->dynamic_catch;
+    // A request's field is named by its flag when the flag gave it.
+    const std::pair<const char*, const char*> flags[] = {
+        {"plan.goal_height_m", "--goal-height"},
+        {"plan.hop_at_once", "--hop-at-once"},
+        {"plan.hop_rise_m", "--hop-rise"},
+        {"plan.site_radius_m", "--site-radius"},
+        {"plan.time_limit_s", "--time-limit"},
+        {"plan.horizon_m", "--horizon"},
+        {"plan.heuristic_weight", "--heuristic-weight"},
+        {"plan.weight_propellant_per_kg", "--weights"},
+        {"plan.weight_time_per_s", "--weights"},
+        {"plan.weight_risk", "--weights"},
+        {"terrain.spines_per_grip", "--wall-spines"},
+        {"terrain.top_m", "--wall-height"},
+    };
+    const auto asFlag = [&](const InputError& e) {
+      for (const auto& [field, flag] : flags) {
+        if (e.key() == field && e.file().empty() && given(flag))
+          return InputError(e.detail(), flag);
+      }
+      return e;
+    };
 
     const bool tty = isatty(STDERR_FILENO) != 0;
     auto last = std::chrono::steady_clock::now();
     const auto t0 = last;
-    auto progress = [&](std::size_t hops, double height) {
+    auto progress = [&](double, const std::string& what) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::milliseconds(tty ? 200 : 2000)) return;
       last = now;
-      std::cerr << (tty ? "\r" : "") << "plan: " << hops << " hops, " << formatNumber(height, 4)
-                << " of " << formatNumber(o->goal_height, 4) << " m" << (tty ? "   " : "\n")
-                << std::flush;
+      std::cerr << (tty ? "\r" : "") << "plan: " << what << (tty ? "   " : "\n") << std::flush;
     };
     planner::PlanResult r;
-    if (o->planner == "fixed-gait") {
-      planner::FixedGaitOptions gait;
-      gait.hop_at_once = o->hop_at_once;
-      gait.hop_rise = o->hop_rise;
-      gait.site_radius = o->site_radius;
-      gait.stance.dynamic_catch = o->dynamic_catch;
-      r = planner::planFixedGait(s, *sites, o->goal_height, gait, progress);
-    } else {
-      planner::SearchOptions so;
-      so.planner = o->planner;
-      so.hop_at_once = o->hop_at_once;
-      so.stance.dynamic_catch = o->dynamic_catch;
-      checkOption("--time-limit", o->time_limit, Bounds::nonNegative(), "s");
-      checkOption("--horizon", o->horizon, Bounds::nonNegative(), "m");
-      checkOption("--heuristic-weight", o->heuristic_weight, Bounds::closed(1.0, 1e6), "");
-      so.time_limit = o->time_limit;
-      so.horizon = o->horizon;
-      so.heuristic_weight = o->heuristic_weight;
-      if (o->objective == "weighted") {
-        if (o->weights.size() != 3) {
-          throw InputError("--objective weighted needs --weights P,T,R (three numbers)",
-                           "--weights");
-        }
-        for (double w : o->weights) checkOption("--weights", w, Bounds::nonNegative(), "");
-        so.objective = planner::SearchObjective{o->weights[0], o->weights[1], o->weights[2]};
-      } else if (!o->weights.empty()) {
-        throw InputError("--weights needs --objective weighted, got --objective " + o->objective,
-                         "--weights");
+    double shear = 0.0;
+    try {
+      req.validate(s.formation.robots);
+      Terrain terrain;
+      if (o->terrain.empty()) {
+        terrain = Terrain::flatWall(o->wall_spines, o->wall_height);
+        shear = o->wall_spines * s.microspines.capacity_mean;
       } else {
-        so.objective = o->objective == "propellant" ? planner::SearchObjective{1.0, 0.0, 0.0}
-                       : o->objective == "time"     ? planner::SearchObjective{0.0, 1.0, 0.0}
-                                                    : planner::SearchObjective{0.0, 0.0, 1.0};
+        terrain = Terrain::load(o->terrain, s.microspines);
       }
-      if (tty) std::cerr << "plan: tabulating hops (NLopt) ...";
-      dynamics::HopLimits limits;
-      limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
-      const planner::HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
-      std::string why;
-      const auto start = planner::startStance(s, *sites, o->site_radius, why);
-      if (start.empty()) {
-        r.reason = why;
-      } else {
-        // Every hop solved exactly; one that cannot be is planned round.
-        r = planner::planClimb(s, *sites, table, start, o->goal_height, so, o->objective);
+      ClimbPlanner climb(s, terrain);
+      if (tty && req.planner != planner::PlannerKind::fixed_gait) {
+        std::cerr << "plan: tabulating hops (NLopt) ...";
       }
+      r = climb.plan(req, progress);
+    } catch (const InputError& e) {
+      throw asFlag(e);
     }
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    planner::Plan plan = r.plan;
-    plan.objective = o->planner == "fixed-gait" ? "none (fixed gait)" : o->objective;
-    if (o->terrain.empty()) plan.wall_spines = o->wall_spines;  // for cliffhop simulate
-    if (!o->terrain.empty()) plan.terrain_file = o->terrain;    // the replay draws it
+    const planner::Plan& plan = r.plan;
 
     // How the hops fly alone in the 6-DOF model (terrain plans): the wheels' verdict.
     constexpr double kFlownTolerance = 0.05;  // [m]
@@ -207,15 +200,16 @@ Runner addPlanCommand(CLI::App& app) {
       }
     }
     const nlohmann::ordered_json pj = planner::toJson(plan);
-    if (!o->out.empty() && r.solved) {
+    if (!o->out.empty() && r.solved()) {
       writeTextFileAtomically(o->out, pj.dump(1) + "\n");
     }
     if (o->common.json) {
       nlohmann::ordered_json j;
-      j["solved"] = r.solved;
-      if (!r.solved) j["reason"] = r.reason;
+      j["succeeded"] = r.solved();
+      j["status"] = choiceName(planner::kPlanStatusNames, r.status);
+      if (!r.solved()) j["reason"] = r.reason;
       j["planner"] = plan.planner;
-      j["planning_time_s"] = seconds;
+      j["wall_time_s"] = seconds;
       j["repairs"] = r.repairs;
       if (flown > 0) {
         j["flown"] = {{"hops", flown},
@@ -225,16 +219,19 @@ Runner addPlanCommand(CLI::App& app) {
                       {"worst_miss_m", flown_worst}};
       }
       j["totals"] = pj["totals"];
-      if (!o->out.empty() && r.solved) j["plan_file"] = o->out;
+      if (!o->out.empty() && r.solved()) j["plan_file"] = o->out;
       printJson(j);
     } else {
       std::cout << "Plan (" << plan.planner << ") of " << s.formation.robots << " robots on "
-                << s.body.name << " to " << formatNumber(o->goal_height, 4) << " m on "
+                << s.body.name << " to " << formatNumber(req.goal_height_m, 4) << " m on "
                 << (o->terrain.empty() ? "a flat wall, " + formatNumber(o->wall_spines, 3) +
                                              " spines per grip (" + formatNumber(shear, 4) + " N)"
                                        : o->terrain)
                 << "\n";
-      if (!r.solved) std::cout << "  no route: " << r.reason << "\n";
+      if (!r.solved()) {
+        std::cout << "  not solved (" << choiceName(planner::kPlanStatusNames, r.status)
+                  << "): " << r.reason << "\n";
+      }
       const auto& t = plan.totals;
       std::cout << "  hops " << plan.hops.size() << ", climbed "
                 << formatNumber(t.height_climbed, 5) << " m in " << formatNumber(t.time, 5)
@@ -262,9 +259,9 @@ Runner addPlanCommand(CLI::App& app) {
       }
       tab.print(std::cout);
       std::cout.flush();
-      if (!o->out.empty() && r.solved) std::cerr << "wrote " << o->out << "\n";
+      if (!o->out.empty() && r.solved()) std::cerr << "wrote " << o->out << "\n";
     }
-    return r.solved ? int{kExitOk} : int{kExitInfeasible};
+    return r.solved() ? int{kExitOk} : int{kExitInfeasible};
   };
 }
 

@@ -16,8 +16,7 @@ namespace {
 nlohmann::ordered_json toJson(const dynamics::Body& b, const dynamics::VerticalReach& r) {
   nlohmann::ordered_json j;
   j["body"] = b.name;
-  j["gravity_model"] =
-      b.gravity_model == dynamics::GravityModel::kUniform ? "uniform" : "inverse_square";
+  j["gravity_model"] = choiceName(dynamics::kGravityModelNames, b.gravity_model);
   j["surface_gravity_m_s2"] = b.surface_gravity;
   j["lifts"] = r.lifts;
   j["escapes"] = r.escapes;
@@ -100,7 +99,7 @@ Runner addReachCommand(CLI::App& app) {
       const auto& r = results[i];
       const auto& b = bodies[i];
       t.add({b.name, formatNumber(b.surface_gravity, 4),
-             b.gravity_model == dynamics::GravityModel::kUniform ? "uniform" : "inverse-square",
+             choiceName(dynamics::kGravityModelNames, b.gravity_model),
              !r.lifts ? "cannot lift" : (r.escapes ? "ESCAPES" : formatNumber(r.rise, 5)),
              r.escapes || !r.lifts ? "-" : formatNumber(r.flight_time, 4),
              r.lifts ? formatNumber(r.burnout_speed, 4) : "-",

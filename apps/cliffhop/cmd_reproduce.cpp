@@ -103,7 +103,9 @@ Runner addReproduceCommand(CLI::App& app) {
     ro.threads = o->threads;
     ro.trials = o->trials;
     const int steps_total = static_cast<int>(reproductionSteps(o->quick).size()) + 1;
-    ro.progress = [&](int step, int, const std::string& what) {
+    int step = 0;
+    ro.progress = [&](double, const std::string& what) {
+      ++step;
       std::cerr << "[" << step << "/" << steps_total << "] " << what << " ("
                 << formatNumber(elapsed(), 3) << " s)" << std::endl;
     };

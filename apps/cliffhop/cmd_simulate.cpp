@@ -12,9 +12,9 @@
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/terrain_sites.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 #include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
 #include "replay.hpp"
@@ -101,27 +101,27 @@ Runner addSimulateCommand(CLI::App& app) {
                 "without the landing guidance that corrects it by feedback (misses then add up)");
   sub->add_flag("--no-corrections", o->no_corrections,
                 "leave a robot that grips more than " +
-                    formatNumber(planner::SimulationOptions{}.site_tolerance, 3) +
+                    formatNumber(simulation::SimulationOptions{}.site_tolerance, 3) +
                     " m off its planned site where it is (only each robot's last grip is held to "
                     "that), instead of hopping it back first");
   sub->add_flag("--no-replan", o->no_replan,
                 "fly every hop on its planned profile, instead of re-solving before take-off, "
                 "from where the robot grips, a hop whose planned profile would land more than " +
-                    formatNumber(planner::SimulationOptions{}.site_tolerance, 3) +
+                    formatNumber(simulation::SimulationOptions{}.site_tolerance, 3) +
                     " m off its site or make an anchor let go (the robot's own planner knowing the "
                     "formation's state)");
   sub->add_flag("--json", o->json, "print one JSON object instead of the summary");
 
   return [o]() {
     const planner::Plan plan = planner::loadPlan(o->plan_file);
-    planner::SimulationOptions so;
+    simulation::SimulationOptions so;
     so.guided = !o->open_loop;
     so.correct_misses = !o->no_corrections;
     so.replan_misses = !o->no_replan;
     for (const std::string& spec : o->fail_grip) {
-      so.fail_grips.push_back(planner::parseFailGrip(spec, "--fail-grip"));
+      so.fail_grips.push_back(simulation::parseFailGrip(spec, "--fail-grip"));
     }
-    planner::validateFailGrips(plan, so.fail_grips, "--fail-grip");
+    simulation::validateFailGrips(plan, so.fail_grips, "--fail-grip");
     if (!o->csv.empty()) checkWritable("--csv", o->csv);
     if (!o->html.empty()) checkWritable("--html", o->html);
     // A plan made on a terrain: its anchors hold what their sites hold (and the replay draws
@@ -137,19 +137,17 @@ Runner addSimulateCommand(CLI::App& app) {
     const bool tty = isatty(STDERR_FILENO) != 0;
     auto last = std::chrono::steady_clock::now();
     const auto t0 = last;
-    so.progress = [&](double t, std::size_t hops) {
+    so.progress = [&](double, const std::string& what) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::milliseconds(tty ? 200 : 2000)) return;
       last = now;
-      std::cerr << (tty ? "\r" : "") << "simulate: " << hops << " of " << plan.hops.size()
-                << " hops, t = " << formatNumber(t, 5) << " s" << (tty ? "   " : "\n")
-                << std::flush;
+      std::cerr << (tty ? "\r" : "") << "simulate: " << what << (tty ? "   " : "\n") << std::flush;
     };
-    const planner::ClimbSimulation sim = planner::simulateClimb(plan, so);
+    const simulation::SimulationResult sim = simulation::simulateClimb(plan, so);
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!o->csv.empty()) writeTextFileAtomically(o->csv, planner::samplesCsv(sim));
+    if (!o->csv.empty()) writeTextFileAtomically(o->csv, simulation::samplesCsv(sim));
     if (!o->html.empty()) {
       writeWebPage(o->html, "--html", "replay.html", "replay.js",
                    "cliffhop replay: " + std::filesystem::path(o->plan_file).filename().string(),

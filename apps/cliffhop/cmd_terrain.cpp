@@ -117,7 +117,7 @@ void printInfo(const terrain::Terrain& t, const std::string& file, const std::st
 void report(const terrain::Terrain& t, const std::string& out, bool json, double seconds) {
   if (json) {
     nlohmann::ordered_json j = infoJson(t, out, terrain::siteFilePath(out).string());
-    j["seconds"] = seconds;
+    j["wall_time_s"] = seconds;
     printJson(j);
   } else {
     printInfo(t, out, terrain::siteFilePath(out).string());
@@ -153,14 +153,14 @@ Runner addTerrainCommand(CLI::App& app) {
   auto& c = opts->cliff;
   gen->add_option("--out", opts->out, "octree file to write, .bt or .ot (and its .sites)")
       ->required();
-  gen->add_option("--width", c.width, "extent along the wall [m]")->capture_default_str();
-  gen->add_option("--height", c.height, "extent up the wall [m]")->capture_default_str();
-  gen->add_option("--resolution", c.resolution, "voxel size [m]")->capture_default_str();
+  gen->add_option("--width", c.width_m, "extent along the wall [m]")->capture_default_str();
+  gen->add_option("--height", c.height_m, "extent up the wall [m]")->capture_default_str();
+  gen->add_option("--resolution", c.resolution_m, "voxel size [m]")->capture_default_str();
   gen->add_option("--seed", c.seed, "seed of the relief and the features")->capture_default_str();
   gen->add_option("--slope-deg", c.slope_deg,
                   "mean wall angle from horizontal: 90 vertical, > 90 overhanging [deg]")
       ->capture_default_str();
-  gen->add_option("--relief", c.relief, "RMS of the macro relief [m]")->capture_default_str();
+  gen->add_option("--relief", c.relief_m, "RMS of the macro relief [m]")->capture_default_str();
   gen->add_option("--ledges", c.ledges_per_1000m2, "ledges per 1000 m^2")->capture_default_str();
   gen->add_option("--overhangs", c.overhangs_per_1000m2, "overhanging bands per 1000 m^2")
       ->capture_default_str();
@@ -227,7 +227,7 @@ Runner addTerrainCommand(CLI::App& app) {
         opts->cliff.validate();
         Progress progress("terrain generate");
         t = terrain::generateCliff(opts->cliff, scenario.microspines,
-                                   [&](double f) { progress(f); });
+                                   [&](double f, const std::string&) { progress(f); });
       } catch (const InputError& e) {
         throw asOption(e, names);
       }
@@ -245,7 +245,7 @@ Runner addTerrainCommand(CLI::App& app) {
         opts->import.validate();
         Progress progress("terrain import");
         t = terrain::importPointCloud(opts->cloud, opts->import, scenario.microspines,
-                                      [&](double f) { progress(f); });
+                                      [&](double f, const std::string&) { progress(f); });
       } catch (const InputError& e) {
         throw asOption(e, names);
       }

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cliffhop/analysis/trade_study.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/planner/trade_study.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -130,25 +130,25 @@ std::string atOnce(int n) {
   return n == 1 ? "1 robot hopping at a time" : std::to_string(n) + " robots hopping at once";
 }
 
-std::string overlapFormula(planner::OverlapModel m, int fixed) {
+std::string overlapFormula(analysis::OverlapModel m, int fixed) {
   switch (m) {
-    case planner::OverlapModel::kNone:
+    case analysis::OverlapModel::kNone:
       return "M = 0";
-    case planner::OverlapModel::kChain:
+    case analysis::OverlapModel::kChain:
       return "M = N - 1";
-    case planner::OverlapModel::kRing:
+    case analysis::OverlapModel::kRing:
       return "M = N (1 for N = 2)";
-    case planner::OverlapModel::kLadder:
+    case analysis::OverlapModel::kLadder:
       return "M = N + floor(N/2) - 2";
-    case planner::OverlapModel::kAllPairs:
+    case analysis::OverlapModel::kAllPairs:
       return "M = N(N-1)/2";
-    case planner::OverlapModel::kFixed:
+    case analysis::OverlapModel::kFixed:
       return "M = " + std::to_string(fixed);
   }
   return "?";
 }
 
-nlohmann::ordered_json characteristicsJson(const planner::Characteristics& c, bool raw) {
+nlohmann::ordered_json characteristicsJson(const analysis::Characteristics& c, bool raw) {
   nlohmann::ordered_json j;
   auto num = [](double x) -> nlohmann::ordered_json {
     if (std::isfinite(x)) return x;
@@ -162,7 +162,7 @@ nlohmann::ordered_json characteristicsJson(const planner::Characteristics& c, bo
   return j;
 }
 
-nlohmann::ordered_json sensitivityJson(const std::vector<planner::SensitivityRow>& rows,
+nlohmann::ordered_json sensitivityJson(const std::vector<analysis::SensitivityRow>& rows,
                                        const std::vector<int>& hop) {
   auto arr = nlohmann::ordered_json::array();
   for (const auto& r : rows) {
@@ -182,7 +182,7 @@ nlohmann::ordered_json sensitivityJson(const std::vector<planner::SensitivityRow
   return arr;
 }
 
-void printSensitivity(const std::vector<planner::SensitivityRow>& rows,
+void printSensitivity(const std::vector<analysis::SensitivityRow>& rows,
                       const std::vector<int>& hop) {
   std::vector<std::string> header = {"choice", "value"};
   for (int n : hop) header.push_back("best N, " + std::to_string(n) + " at once");
@@ -202,7 +202,7 @@ void printSensitivity(const std::vector<planner::SensitivityRow>& rows,
 }
 
 /// Why the measured optimum is where it is, in one or two sentences.
-std::string whyMeasured(const planner::MeasuredStudy& st, const planner::TradeStudyOptions& o) {
+std::string whyMeasured(const analysis::MeasuredStudy& st, const analysis::TradeStudyOptions& o) {
   double lo = 2.0, hi = -1.0;
   int n_lo = 0, n_hi = 0;
   bool flat = true;
@@ -285,9 +285,9 @@ Runner addTradeStudyCommand(CLI::App& app) {
   sub->add_flag("--no-sensitivity", o->no_sensitivity,
                 "skip the tables of how the optima move and the paper check");
   {
-    const planner::TradeStudyOptions defaults;
+    const analysis::TradeStudyOptions defaults;
     FieldOptions adder(*sub, o->given, o->flags);
-    planner::TradeStudyOptions::describe(defaults, adder);
+    analysis::TradeStudyOptions::describe(defaults, adder);
   }
 
   return [o, sub]() {
@@ -313,8 +313,8 @@ Runner addTradeStudyCommand(CLI::App& app) {
       throw InputError("must be >= 0, got " + std::to_string(o->threads), "--threads");
     }
 
-    planner::TradeStudyOptions opts;
-    if (!o->study_file.empty()) opts = planner::loadTradeStudyOptions(o->study_file, opts);
+    analysis::TradeStudyOptions opts;
+    if (!o->study_file.empty()) opts = analysis::loadTradeStudyOptions(o->study_file, opts);
     std::vector<std::pair<std::string, std::string>> settings;
     for (const auto& [key, value] : o->given) {
       if (sub->count(dashed(key)) > 0) settings.emplace_back(key, value);
@@ -323,7 +323,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
       if (on) settings.emplace_back(key, "true");
     }
     try {
-      planner::applyTradeStudySettings(opts, settings, "command line");
+      analysis::applyTradeStudySettings(opts, settings, "command line");
     } catch (const InputError& e) {
       throw InputError(e.detail(), e.key().empty() ? std::string() : dashed(e.key()));
     }
@@ -332,45 +332,49 @@ Runner addTradeStudyCommand(CLI::App& app) {
 
     Progress progress("tradestudy");
     // The formula fitness.
-    std::vector<planner::FormulaStudy> formula;
+    std::vector<analysis::FormulaStudy> formula;
     for (int n : hop) {
       progress.step("formula, " + std::to_string(n) + " at once");
-      formula.push_back(planner::runFormulaStudy(scenario, opts, robots, n));
+      formula.push_back(analysis::runFormulaStudy(scenario, opts, robots, n));
     }
-    std::vector<planner::SensitivityRow> sens;
-    std::optional<planner::PaperCheck> paper;
+    std::vector<analysis::SensitivityRow> sens;
+    std::optional<analysis::PaperCheck> paper;
     if (!o->no_sensitivity) {
       progress.step("how the formula optimum moves");
-      sens = planner::formulaSensitivity(scenario, opts, robots, hop);
+      sens = analysis::formulaSensitivity(scenario, opts, robots, hop);
       progress.step("the paper check");
-      paper = planner::paperCheck(scenario, opts);
+      paper = analysis::paperCheck(scenario, opts);
     }
     // The measured fitness.
-    std::vector<std::vector<planner::ClimbMeasurement>> climbs;
-    std::vector<planner::MeasuredStudy> measured;
-    std::vector<planner::SensitivityRow> msens;
+    std::vector<std::vector<analysis::ClimbMeasurement>> climbs;
+    std::vector<analysis::MeasuredStudy> measured;
+    std::vector<analysis::SensitivityRow> msens;
     if (!o->no_measured) {
       const int total = static_cast<int>(robots.size() * hop.size());
       int base = 0;
       for (int n : hop) {
-        climbs.push_back(planner::measureClimbs(scenario, opts, robots, n, [&](int done, int) {
-          progress.step(
-              std::string(opts.climb == planner::ClimbSource::kPlan ? "planning" : "budgeting") +
-              " " + std::to_string(base + done) + " of " + std::to_string(total) + " climbs");
-        }));
+        const auto per_n = static_cast<double>(robots.size());
+        climbs.push_back(
+            analysis::measureClimbs(scenario, opts, robots, n, [&](double f, const std::string&) {
+              const int done = static_cast<int>(std::lround(f * per_n));
+              progress.step(std::string(opts.climb == analysis::ClimbSource::kPlan ? "planning"
+                                                                                   : "budgeting") +
+                            " " + std::to_string(base + done) + " of " + std::to_string(total) +
+                            " climbs");
+            }));
         base += static_cast<int>(robots.size());
       }
       progress.step("Monte Carlo of P(fall)");
       const int max_failing = *std::max_element(hop.begin(), hop.end());
       const int spines[] = {opts.engaged_spines};
-      const planner::FallTable falls =
-          planner::fallTable(scenario, opts, opts.load_model, robots, spines, max_failing);
+      const analysis::FallTable falls =
+          analysis::fallTable(scenario, opts, opts.load_model, robots, spines, max_failing);
       for (std::size_t k = 0; k < hop.size(); ++k) {
-        measured.push_back(planner::scoreMeasured(opts, climbs[k], hop[k], falls));
+        measured.push_back(analysis::scoreMeasured(opts, climbs[k], hop[k], falls));
       }
       if (!o->no_sensitivity) {
         progress.step("how the measured optimum moves");
-        msens = planner::measuredSensitivity(scenario, opts, robots, hop, climbs);
+        msens = analysis::measuredSensitivity(scenario, opts, robots, hop, climbs);
       }
     }
 
@@ -385,7 +389,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
       j["robots"] = robots;
       j["hop_at_once"] = hop;
       j["seed"] = opts.seed;
-      j["options"] = planner::toJson(opts);
+      j["options"] = analysis::toJson(opts);
       j["formula"] = nlohmann::ordered_json::array();
       for (const auto& st : formula) {
         nlohmann::ordered_json js;
@@ -444,9 +448,9 @@ Runner addTradeStudyCommand(CLI::App& app) {
                                   {"propellant", r.n_propellant},
                                   {"success", r.n_success},
                                   {"coverage", r.n_coverage}};
-              if (opts.climb == planner::ClimbSource::kPlan) {
+              if (opts.climb == analysis::ClimbSource::kPlan) {
                 jr["worst_contingency_margin"] = c.worst_contingency;
-                jr["planning_time_s"] = c.solve_seconds;
+                jr["wall_time_s"] = c.solve_seconds;
               }
             }
             jr["fitness"] = r.fitness;
@@ -471,16 +475,15 @@ Runner addTradeStudyCommand(CLI::App& app) {
               << formatNumber(scenario.robot.propellant) << " kg of propellant, spines of "
               << formatNumber(scenario.microspines.capacity_mean) << " N\n";
     std::cout << "Choices: normalisation "
-              << planner::choiceName(planner::kNormalisationNames, opts.normalisation)
-              << ", spines " << planner::choiceName(planner::kSpineCountSourceNames, opts.spines)
-              << ", range_over "
-              << planner::choiceName(planner::kNormalisationRangeNames, opts.range_over)
-              << ", overlaps " << planner::choiceName(planner::kOverlapModelNames, opts.overlaps)
-              << " (" << overlapFormula(opts.overlaps, opts.overlap_count)
+              << choiceName(analysis::kNormalisationNames, opts.normalisation) << ", spines "
+              << choiceName(analysis::kSpineCountSourceNames, opts.spines) << ", range_over "
+              << choiceName(analysis::kNormalisationRangeNames, opts.range_over) << ", overlaps "
+              << choiceName(analysis::kOverlapModelNames, opts.overlaps) << " ("
+              << overlapFormula(opts.overlaps, opts.overlap_count)
               << "), r = " << formatNumber(opts.instrument_range)
               << " m, D = " << formatNumber(opts.separation)
               << " m, d = " << formatNumber(opts.hop_rise) << " m, accounting "
-              << planner::choiceName(planner::kAccountingNames, opts.accounting) << "\n";
+              << choiceName(analysis::kAccountingNames, opts.accounting) << "\n";
 
     for (const auto& st : formula) {
       std::cout << "\n== Formula fitness, " << atOnce(st.hop_at_once)
@@ -526,13 +529,13 @@ Runner addTradeStudyCommand(CLI::App& app) {
         const auto& st = measured[k];
         std::cout << "\n== Measured fitness, " << atOnce(st.hop_at_once) << ": time and "
                   << "propellant from the "
-                  << (opts.climb == planner::ClimbSource::kPlan
+                  << (opts.climb == analysis::ClimbSource::kPlan
                           ? "fixed-gait planner (" + std::to_string(opts.plan_rounds) +
                                 " rounds on a flat wall)"
                           : std::string("budget"))
                   << ", scaled to " << formatNumber(opts.mission_height, 4)
                   << " m; P(loss) from the Monte Carlo ("
-                  << planner::choiceName(planner::kTradeLoadModelNames, opts.load_model) << ", "
+                  << choiceName(analysis::kTradeLoadModelNames, opts.load_model) << ", "
                   << opts.engaged_spines << " spines, grip miss " << formatNumber(opts.grip_miss)
                   << ")\n";
         std::vector<std::string> header = {"N", "time [s]", "propellant [kg]", "hop events"};

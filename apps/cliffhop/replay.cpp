@@ -45,10 +45,10 @@ struct Flight {
 };
 
 // The flights on the simulation's clock: hops start at their planned times delayed by the
-// time the recoveries took (as planner::simulateClimb flies them: a group of hops that start
+// time the recoveries took (as simulation::simulateClimb flies them: a group of hops that start
 // together, then the hanging robots hop back, then the next group). After an anchor lets go
 // the delay is not known, and no later flight is listed.
-std::vector<Flight> flights(const planner::Plan& plan, const planner::ClimbSimulation& sim) {
+std::vector<Flight> flights(const planner::Plan& plan, const simulation::SimulationResult& sim) {
   std::vector<Flight> out;
   const auto n = plan.start_W.size();
   std::vector<int> count(n, 0);
@@ -77,7 +77,7 @@ std::vector<Flight> flights(const planner::Plan& plan, const planner::ClimbSimul
     }
     double recovered = -std::numeric_limits<double>::infinity();
     bool slipped = false;
-    for (const planner::FailedGripEvent& ev : sim.failed_grips) {
+    for (const simulation::FailedGripEvent& ev : sim.failed_grips) {
       const bool ours =
           std::any_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
                       [&](const Flight& f) { return f.robot == ev.robot && f.hop == ev.hop; });
@@ -124,12 +124,12 @@ Json flightsJson(const std::vector<Flight>& fl) {
   return a;
 }
 
-Json eventsJson(const planner::ClimbSimulation& sim) {
+Json eventsJson(const simulation::SimulationResult& sim) {
   Json a = Json::array();
   auto add = [&](double t, const char* kind, int robot, const std::string& text) {
     a.push_back({{"t", round3(t)}, {"kind", kind}, {"robot", robot}, {"text", text}});
   };
-  for (const planner::FailedGripEvent& ev : sim.failed_grips) {
+  for (const simulation::FailedGripEvent& ev : sim.failed_grips) {
     const std::string r = "robot " + std::to_string(ev.robot);
     add(ev.time, "slip", ev.robot, r + " fails to grip on its hop " + std::to_string(ev.hop));
     if (ev.recovered) {
@@ -205,13 +205,14 @@ Json terrainJson(const terrain::Terrain* terrain, const std::string& file, const
 
 }  // namespace
 
-nlohmann::ordered_json replayData(const planner::Plan& plan, const planner::ClimbSimulation& sim,
+nlohmann::ordered_json replayData(const planner::Plan& plan,
+                                  const simulation::SimulationResult& sim,
                                   const terrain::Terrain* terrain, const std::string& source,
                                   const ReplayOptions& options) {
   const planner::Scenario& sc = plan.scenario;
   const std::size_t n = plan.start_W.size();
   // The instants kept: every stride-th sample and the last.
-  std::vector<const planner::SimulationSample*> kept;
+  std::vector<const simulation::SimulationSample*> kept;
   const std::size_t total = sim.samples.size();
   const std::size_t stride =
       total > options.max_samples ? (total + options.max_samples - 1) / options.max_samples : 1;

@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cliffhop/planner/climb_simulation.hpp"
 #include "cliffhop/planner/plan.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 
 namespace cliffhop::terrain {
 class Terrain;
@@ -37,7 +37,7 @@ struct ReplayOptions {
 /// The replay of \p sim, the simulation of \p plan (from the file \p source, for the title),
 /// on \p terrain (the plan's, loaded; null for the flat wall y = 0).
 [[nodiscard]] nlohmann::ordered_json replayData(const planner::Plan& plan,
-                                                const planner::ClimbSimulation& sim,
+                                                const simulation::SimulationResult& sim,
                                                 const terrain::Terrain* terrain,
                                                 const std::string& source,
                                                 const ReplayOptions& options = {});

@@ -11,6 +11,10 @@
 #include <optional>
 #include <sstream>
 
+#include "cliffhop/analysis/budget.hpp"
+#include "cliffhop/analysis/montecarlo.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
+#include "cliffhop/analysis/trade_study.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
@@ -23,13 +27,10 @@
 #include "cliffhop/dynamics/tether_network.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
 #include "cliffhop/dynamics/vertical_reach.hpp"
-#include "cliffhop/planner/budget.hpp"
-#include "cliffhop/planner/climb_simulation.hpp"
+#include "cliffhop/planner/exact_hop.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
 #include "cliffhop/planner/site_source.hpp"
-#include "cliffhop/planner/tether_load_model.hpp"
-#include "cliffhop/planner/trade_study.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 #include "cliffhop/terrain/microspine_model.hpp"
 #include "cliffhop/terrain/wm_surface.hpp"
 
@@ -105,16 +106,8 @@ Dataset dataset(std::string name, std::string file, std::vector<std::string> col
 // The paper's flat wall as `cliffhop plan` builds it for the fixed gait: sites every 1 cm
 // around the formation up to 5 m above the goal, each holding kWallSpines engaged spines.
 std::unique_ptr<planner::SiteSource> flatWall(const planner::Scenario& s, double goal_height) {
-  double x_min = 0.0, x_max = 0.0, z_min = 0.0;
-  for (const auto& p : s.formation.positions) {
-    x_min = std::min(x_min, p.x());
-    x_max = std::max(x_max, p.x());
-    z_min = std::min(z_min, p.z());
-  }
   return std::make_unique<planner::FlatWallSites>(
-      x_min - 1.0, x_max + 1.0, z_min - 0.5, goal_height + 5.0, 0.01,
-      dynamics::GripCapacity::isotropic(kWallSpines * s.microspines.capacity_mean,
-                                        s.microspines.pull_off_fraction));
+      planner::flatWallFor(s, kWallSpines, goal_height + 5.0, 0.01));
 }
 
 /// The paper's gait planned to \p goal_height on the flat wall (as `cliffhop plan` does).
@@ -123,27 +116,28 @@ planner::Plan planGait(const planner::Scenario& s, double goal_height) {
   planner::FixedGaitOptions gait;
   gait.hop_rise = kPaperHopRise;
   planner::PlanResult r = planner::planFixedGait(s, *sites, goal_height, gait);
-  if (!r.solved) throw std::runtime_error("the paper's gait could not be planned: " + r.reason);
+  if (!r.solved()) throw std::runtime_error("the paper's gait could not be planned: " + r.reason);
   r.plan.wall_spines = kWallSpines;
   return r.plan;
 }
 
-planner::ClimbSimulation simulate(const planner::Plan& plan, std::vector<planner::FailGrip> fails,
-                                  double sample_interval = 0.05) {
-  planner::SimulationOptions so;
+simulation::SimulationResult simulate(const planner::Plan& plan,
+                                      std::vector<simulation::FailGrip> fails,
+                                      double sample_interval = 0.05) {
+  simulation::SimulationOptions so;
   so.fail_grips = std::move(fails);
   so.sample_interval = sample_interval;
   so.default_wall_spines = kWallSpines;
-  return planner::simulateClimb(plan, so);
+  return simulation::simulateClimb(plan, so);
 }
 
 std::string robotName(std::size_t k) { return "robot " + std::to_string(k + 1); }
 
 /// The sample of \p sim nearest \p t.
-const planner::SimulationSample& sampleAt(const planner::ClimbSimulation& sim, double t) {
+const simulation::SimulationSample& sampleAt(const simulation::SimulationResult& sim, double t) {
   const auto it =
       std::lower_bound(sim.samples.begin(), sim.samples.end(), t,
-                       [](const planner::SimulationSample& s, double v) { return s.t < v; });
+                       [](const simulation::SimulationSample& s, double v) { return s.t < v; });
   if (it == sim.samples.end()) return sim.samples.back();
   if (it != sim.samples.begin() && std::abs(std::prev(it)->t - t) < std::abs(it->t - t)) {
     return *std::prev(it);
@@ -164,7 +158,10 @@ class Reproducer {
     const int total = static_cast<int>(steps.size());
     int step = 0;
     auto next = [&]() {
-      if (o_.progress) o_.progress(step + 1, total, steps[static_cast<std::size_t>(step)]);
+      if (o_.progress) {
+        o_.progress(static_cast<double>(step) / static_cast<double>(total),
+                    steps[static_cast<std::size_t>(step)]);
+      }
       ++step;
     };
     next();
@@ -218,14 +215,8 @@ class Reproducer {
   }
 
   dynamics::HopRequest wallHop(double rise) const {
-    dynamics::HopRequest req;
-    req.robot = s_.robot;
-    req.gravity = dynamics::GravityField::of(s_.body);
     const double r = s_.robot.radius();
-    req.start_W = Eigen::Vector3d(0.0, r, 0.0);
-    req.target_W = Eigen::Vector3d(0.0, r, rise);
-    req.limits.touchdown_speed_max = s_.microspines.touchdown_speed_max;
-    return req;
+    return planner::scenarioHop(s_, Eigen::Vector3d(0.0, r, 0.0), Eigen::Vector3d(0.0, r, rise));
   }
 
   dynamics::HopRequest groundHop(double across) const {
@@ -598,11 +589,11 @@ class Reproducer {
   // Fig. 9: the climbing sequence with robot 4 failing to grip, as snapshots.
   void fig09() {
     const planner::Plan& plan = gaitPlan();
-    const planner::ClimbSimulation sim = simulate(plan, {{4, 1}});
+    const simulation::SimulationResult sim = simulate(plan, {{4, 1}});
     if (sim.failed_grips.empty() || sim.samples.empty()) {
       throw std::runtime_error("the simulated slip of Fig. 9 did not happen");
     }
-    const planner::FailedGripEvent& slip = sim.failed_grips.front();
+    const simulation::FailedGripEvent& slip = sim.failed_grips.front();
     // Snapshot times: the start, each of the first round's hops gripping, robot 4's slip, its
     // lowest point, its hop back and its grip.
     std::vector<std::pair<std::string, double>> shots;
@@ -635,7 +626,7 @@ class Reproducer {
         "distance d in turn and grip again; (f) robot 4 hops, fails to grip and slips, and the "
         "3 anchored robots hold it up.",
         "planner::planFixedGait (the paper's gait, 1.27 m hops, every stance checked, every hop "
-        "by Ipopt) on the flat wall, 30 engaged spines a grip; planner::simulateClimb with "
+        "by Ipopt) on the flat wall, 30 engaged spines a grip; simulation::simulateClimb with "
         "robot 4 failing its first grip; the hub of the tethers from "
         "dynamics::FormationTethers at each snapshot.");
     Dataset pos =
@@ -645,7 +636,7 @@ class Reproducer {
                 {"snapshot", "t_s", "tether", "x1_m", "z1_m", "x2_m", "z2_m", "tension_n"});
     const std::vector<Eigen::Vector3d> zero(plan.start_W.size(), Eigen::Vector3d::Zero());
     for (const auto& [label, t] : shots) {
-      const planner::SimulationSample& smp = sampleAt(sim, t);
+      const simulation::SimulationSample& smp = sampleAt(sim, t);
       const dynamics::FormationTetherState& st = ft.evaluate(smp.robots, zero);
       for (std::size_t k = 0; k < smp.robots.size(); ++k) {
         const auto& p = smp.robots[k];
@@ -694,12 +685,12 @@ class Reproducer {
   // Fig. 10: the same climb without a slip: every robot's position and the centre over time.
   void fig10() {
     const planner::Plan& plan = gaitPlan();
-    const planner::ClimbSimulation sim = simulate(plan, {});
+    const simulation::SimulationResult sim = simulate(plan, {});
     Figure f = figure(
         "fig10", "Fig. 10", "Position of each robot and of the formation's centre during the climb",
         "Position of each robot and of the instantaneous centre over time; robots 1-4 start at "
         "(1.5, 0, 1.5), (1.5, 0, 0), (0, 0, 1.5) and (0, 0, 0) m and hop one at a time.",
-        "planner::simulateClimb of the plan of Fig. 9 without a failure (samples every "
+        "simulation::simulateClimb of the plan of Fig. 9 without a failure (samples every "
         "0.05 s).");
     Dataset d = dataset("positions", "fig10.csv", {"t_s", "node", "x_m", "y_m", "z_m"});
     for (const auto& smp : sim.samples) {
@@ -762,21 +753,21 @@ class Reproducer {
         "The z-coordinate of each robot and of the instantaneous centre when robot 1 fails to "
         "grip after its second hop (the caption says robot 4): it slips, the other 3 hold it, "
         "and it hops again to the desired height.",
-        "planner::simulateClimb of the paper's gait (four rounds) with robot 1 failing its 2nd "
+        "simulation::simulateClimb of the paper's gait (four rounds) with robot 1 failing its 2nd "
         "grip, on the scenario's tethers and on the softer, longer ones of docs/simulation.md "
         "(re-planned: the stances depend on the tethers).");
     Dataset d = dataset("heights", "fig11.csv", {"tethers", "t_s", "node", "z_m"});
     Json outcomes = Json::array();
     std::string findings;
     for (const Case& c : cases) {
-      const planner::ClimbSimulation sim = simulate(*c.plan, {{1, 2}});
+      const simulation::SimulationResult sim = simulate(*c.plan, {{1, 2}});
       for (const auto& smp : sim.samples) {
         for (std::size_t k = 0; k < smp.robots.size(); ++k) {
           d.rows.push_back(Json::array({c.label, smp.t, robotName(k), smp.robots[k].z()}));
         }
         d.rows.push_back(Json::array({c.label, smp.t, "centre", smp.centre.z()}));
       }
-      const planner::FailedGripEvent* slip =
+      const simulation::FailedGripEvent* slip =
           sim.failed_grips.empty() ? nullptr : &sim.failed_grips.front();
       // How far it fell: from the site of its 2nd hop to its lowest point.
       double fall = std::numeric_limits<double>::quiet_NaN();
@@ -832,26 +823,26 @@ class Reproducer {
 
   // Figs. 12-13: P(formation falls) against engaged spines, k robots failing.
   void monteCarlo(int failing) {
-    planner::MonteCarloOptions mc = planner::monteCarloOptionsFor(s_);
+    analysis::MonteCarloOptions mc = analysis::monteCarloOptionsFor(s_);
     mc.robots = {2, 3, 4, 5, 6};
     mc.failing = {failing};
     mc.spines = {};
     mc.trials = trials_;
     mc.seed = o_.seed;
     mc.threads = o_.threads;
-    const auto shared = planner::makeLoadModel("shared", s_);
-    const auto tethered = planner::makeTetherLoadModel("tethered", s_);
-    const planner::MonteCarloResult rs = planner::runMonteCarlo(mc, *shared);
-    const planner::MonteCarloResult rt = planner::runMonteCarlo(mc, *tethered);
+    const auto shared = analysis::makeLoadModel("shared", s_);
+    const auto tethered = analysis::makeTetherLoadModel("tethered", s_);
+    const analysis::MonteCarloResult rs = analysis::runMonteCarlo(mc, *shared);
+    const analysis::MonteCarloResult rt = analysis::runMonteCarlo(mc, *tethered);
     // The snatch of the catch needs many more spines: the dynamic model over 1-80 (not with
     // --quick: its catches take longer).
-    std::optional<planner::MonteCarloResult> rd;
+    std::optional<analysis::MonteCarloResult> rd;
     if (!o_.quick) {
-      planner::MonteCarloOptions md = mc;
+      analysis::MonteCarloOptions md = mc;
       md.spines.clear();
       for (int k = 1; k <= 80; ++k) md.spines.push_back(k);
-      const auto dynamic = planner::makeTetherLoadModel("dynamic", s_);
-      rd = planner::runMonteCarlo(md, *dynamic);
+      const auto dynamic = analysis::makeTetherLoadModel("dynamic", s_);
+      rd = analysis::runMonteCarlo(md, *dynamic);
     }
     Figure f = figure(
         failing == 1 ? "fig12" : "fig13", failing == 1 ? "Fig. 12" : "Fig. 13",
@@ -862,7 +853,7 @@ class Reproducer {
                        "2-6 robots: at least 8 spines for 6 robots and 14 for 2."
                      : "P(failure) against engaged spines per robot when two robots fail to grip: "
                        "at least 11 spines for 6 robots and 22 for 3.",
-        "planner::runMonteCarlo over spine capacities uniform on 1-2 N, " +
+        "analysis::runMonteCarlo over spine capacities uniform on 1-2 N, " +
             std::to_string(trials_) +
             " trials a row, with the paper's shared load model (the anchors share N m g), "
             "our tethered one (each anchor's load from the tether statics, with the "
@@ -872,8 +863,8 @@ class Reproducer {
                         {"model", "robots", "failing", "spines", "trials", "failures", "p_fail",
                          "ci_low", "ci_high"});
     Json critical = Json::array();
-    for (const planner::MonteCarloResult* r :
-         std::initializer_list<const planner::MonteCarloResult*>{&rs, &rt, rd ? &*rd : nullptr}) {
+    for (const analysis::MonteCarloResult* r :
+         std::initializer_list<const analysis::MonteCarloResult*>{&rs, &rt, rd ? &*rd : nullptr}) {
       if (r == nullptr) continue;
       for (const auto& row : r->rows) {
         d.rows.push_back(Json::array({r->model, row.robots, row.failing, row.spines, row.trials,
@@ -889,7 +880,7 @@ class Reproducer {
     }
     f.data.push_back(std::move(d));
     f.extra["critical"] = critical;
-    auto find = [](const planner::MonteCarloResult& r, int robots) {
+    auto find = [](const analysis::MonteCarloResult& r, int robots) {
       for (const auto& c : r.critical) {
         if (c.robots == robots) return c.spines;
       }
@@ -948,11 +939,11 @@ class Reproducer {
 
   // Figs. 14-15: the trade study's formula fitness against N.
   void tradeStudy(int hop_at_once) {
-    planner::TradeStudyOptions opts;
+    analysis::TradeStudyOptions opts;
     opts.seed = o_.seed;
     opts.threads = o_.threads;
     const int robots[] = {2, 3, 4, 5, 6, 7, 8};
-    const planner::FormulaStudy st = planner::runFormulaStudy(s_, opts, robots, hop_at_once);
+    const analysis::FormulaStudy st = analysis::runFormulaStudy(s_, opts, robots, hop_at_once);
     Figure f = figure(
         hop_at_once == 1 ? "fig14" : "fig15", hop_at_once == 1 ? "Fig. 14" : "Fig. 15",
         std::string("Fitness of the formation against its size, ") +
@@ -963,8 +954,8 @@ class Reproducer {
               "the 4-robot system is the fittest, the 8-robot the least."
             : "The same when two robots hop at once: the 6-robot system is the fittest, "
               "the 2-robot the least.",
-        "planner::runFormulaStudy: eq. 10 rounded up to whole spines, eqs. 11-12 from "
-        "planner::fixedGaitBudget (the paper's count), eq. 13 with M = N + floor(N/2) - 2 "
+        "analysis::runFormulaStudy: eq. 10 rounded up to whole spines, eqs. 11-12 from "
+        "analysis::fixedGaitBudget (the paper's count), eq. 13 with M = N + floor(N/2) - 2 "
         "overlaps of r = 1 m discs 1.5 m apart, eq. 14; min-max normalisation over the feasible "
         "systems, fitness the product (docs/trade-study.md).");
     Dataset d = dataset(
@@ -987,7 +978,7 @@ class Reproducer {
         fmt(opts.instrument_range, 3) + " m and D = " + fmt(opts.separation, 3) +
         " m the optima are ";
     if (paper_check_.empty()) {
-      const planner::PaperCheck pc = planner::paperCheck(s_, opts);
+      const analysis::PaperCheck pc = analysis::paperCheck(s_, opts);
       f.extra["paper_check"] = {{"combinations", pc.combinations},
                                 {"matching", pc.matching},
                                 {"best_one", pc.best_one},
@@ -1015,18 +1006,18 @@ class Reproducer {
 
   // Sec. V: how far 1 kg of propellant per robot takes the paper's gait.
   void budget() {
-    planner::GaitOptions gait;
+    analysis::GaitOptions gait;
     gait.hop_rise = kPaperHopRise;
-    gait.accounting = planner::PropellantAccounting::kFirstHop;
-    first_hop_ = planner::fixedGaitBudget(s_, s_.robot.propellant, gait);
-    gait.accounting = planner::PropellantAccounting::kMassAware;
-    mass_aware_ = planner::fixedGaitBudget(s_, s_.robot.propellant, gait);
+    gait.accounting = analysis::PropellantAccounting::kFirstHop;
+    first_hop_ = analysis::fixedGaitBudget(s_, s_.robot.propellant, gait);
+    gait.accounting = analysis::PropellantAccounting::kMassAware;
+    mass_aware_ = analysis::fixedGaitBudget(s_, s_.robot.propellant, gait);
   }
 
   // Sec. V: the whole 254 m climb planned (800 hops by Ipopt) and simulated.
   void wholeClimb() {
     const planner::Plan plan = planGait(s_, kPaperClimb);
-    const planner::ClimbSimulation sim = simulate(plan, {}, 0.0);
+    const simulation::SimulationResult sim = simulate(plan, {}, 0.0);
     whole_ = Json{
         {"planned_height_m", plan.totals.height_climbed},
         {"planned_time_s", plan.totals.time},
@@ -1043,9 +1034,9 @@ class Reproducer {
         "sec5", "Sec. V", "The headline: how far and how fast 1 kg of propellant per robot climbs",
         "Each hop climbs 1.27 m in 1.5 s on 5 g; four successive hops climb 1.27 m in about 6 s, "
         "so with 1 kg per robot the 4-robot system climbs at most 254 m in 1200 s.",
-        "planner::fixedGaitBudget counted as the paper does (every hop at the first hop's 5 g) "
+        "analysis::fixedGaitBudget counted as the paper does (every hop at the first hop's 5 g) "
         "and at each hop's actual mass; without --quick also planner::planFixedGait to 254 m "
-        "(800 hops, each by Ipopt) and planner::simulateClimb of that plan.");
+        "(800 hops, each by Ipopt) and simulation::simulateClimb of that plan.");
     Dataset d = dataset("budget", "sec5.csv", {"count", "climb_m", "time_s", "hops_per_robot"});
     d.rows.push_back(Json::array({"paper's count (5 g every hop)", first_hop_.climb,
                                   first_hop_.time, first_hop_.hops_per_robot}));
@@ -1109,8 +1100,8 @@ class Reproducer {
   std::int64_t trials_{0};
   Reproduction out_;
   std::unique_ptr<planner::Plan> plan_;
-  planner::ClimbBudget first_hop_;
-  planner::ClimbBudget mass_aware_;
+  analysis::ClimbBudget first_hop_;
+  analysis::ClimbBudget mass_aware_;
   Json whole_;
   std::string paper_check_;
 };

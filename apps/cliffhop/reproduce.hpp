@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::app {
@@ -59,7 +60,6 @@ struct Reproduction {
 };
 
 /// Called before each step: step (1-based), steps in all, what it does ("Fig. 12: Monte Carlo").
-using StepProgress = std::function<void(int step, int steps, const std::string& what)>;
 
 /// How much to compute.
 struct ReproduceOptions {
@@ -67,7 +67,7 @@ struct ReproduceOptions {
   std::uint64_t seed{1};   ///< seed of the Monte Carlo, the rock's phases, the grip rating
   int threads{0};          ///< Monte Carlo threads, 0 for all
   std::int64_t trials{0};  ///< Monte Carlo trials per row; 0: 100000 (2000 with quick)
-  StepProgress progress{};
+  ProgressFn progress{};   ///< told as each step starts, with its name
 };
 
 /// Names of the steps \ref reproduce runs, in order (for --help and the progress lines).

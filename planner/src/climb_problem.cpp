@@ -62,7 +62,7 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   if (rules_.hop_at_once < 1 || rules_.hop_at_once >= robots()) {
     throw InputError("must be 1 to " + std::to_string(robots() - 1) + ", got " +
                          std::to_string(rules_.hop_at_once),
-                     "--hop-at-once");
+                     "plan.hop_at_once");
   }
   if (objective_.propellant < 0.0 || objective_.time < 0.0 || objective_.risk < 0.0 ||
       objective_.propellant + objective_.time + objective_.risk <= 0.0) {

@@ -14,17 +14,24 @@ dynamics::HopOptimizerOptions exactHopOptions() {
   return options;
 }
 
-std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
-                                        std::uint32_t from, std::uint32_t to, double mass,
-                                        double start_time, std::string& why) {
-  const double r = s.robot.radius();
+dynamics::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
+                                 const Eigen::Vector3d& target_W, double mass) {
   dynamics::HopRequest req;
   req.robot = s.robot;
   req.mass = mass;
   req.gravity = dynamics::GravityField::of(s.body);
   req.limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
-  req.start_W = sites.robotCentre(from, r);
-  req.target_W = sites.robotCentre(to, r);
+  req.start_W = start_W;
+  req.target_W = target_W;
+  return req;
+}
+
+std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
+                                        std::uint32_t from, std::uint32_t to, double mass,
+                                        double start_time, std::string& why) {
+  const double r = s.robot.radius();
+  dynamics::HopRequest req =
+      scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
   req.terrain = sites.clearance();
   // A hop that Ipopt has not solved in kExactHopIpoptIterations is one it stalls on (about rough
   // rock); the shooting below then answers in milliseconds.

@@ -33,18 +33,18 @@ std::vector<std::uint32_t> startStance(const Scenario& s, const SiteSource& site
 }
 
 PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal_height,
-                         const FixedGaitOptions& o, const PlanProgress& progress) {
+                         const FixedGaitOptions& o, const ProgressFn& progress) {
   const int n = s.formation.robots;
   if (!(goal_height > 0.0) || !std::isfinite(goal_height)) {
-    throw InputError("must be > 0 m, got " + formatNumber(goal_height), "--goal-height");
+    throw InputError("must be > 0 m, got " + formatNumber(goal_height), "plan.goal_height_m");
   }
   if (!(o.hop_rise > 0.0) || !std::isfinite(o.hop_rise)) {
-    throw InputError("must be > 0 m, got " + formatNumber(o.hop_rise), "--hop-rise");
+    throw InputError("must be > 0 m, got " + formatNumber(o.hop_rise), "plan.hop_rise_m");
   }
   if (o.hop_at_once < 1 || o.hop_at_once >= n) {
     throw InputError("must be in [1, " + std::to_string(n - 1) + "] for " + std::to_string(n) +
                          " robots, got " + std::to_string(o.hop_at_once),
-                     "--hop-at-once");
+                     "plan.hop_at_once");
   }
 
   PlanResult out;
@@ -56,6 +56,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
   std::string why;
   std::vector<std::uint32_t> stance = startStance(s, sites, o.site_radius, why);
   if (stance.empty()) {
+    out.status = PlanStatus::invalid_start;
     out.reason = why;
     return out;
   }
@@ -66,6 +67,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
   }
   const StanceVerdict first = checker.check(stance, s.robot.mass, 0);
   if (!first.valid) {
+    out.status = PlanStatus::invalid_start;
     out.reason = "the start stance is not valid: " + first.reason;
     return out;
   }
@@ -138,12 +140,17 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
       for (auto& h : group) plan.hops.push_back(std::move(h));
       stance = next;
       clock += group_time;
-      if (progress) progress(plan.hops.size(), lowest());
+      if (progress) {
+        const double h = lowest();
+        progress(std::min(1.0, h / goal_height), std::to_string(plan.hops.size()) + " hops, " +
+                                                     formatNumber(h, 4) + " of " +
+                                                     formatNumber(goal_height, 4) + " m");
+      }
       if (lowest() >= goal_height - 1e-9) break;
     }
   }
   plan.computeTotals();
-  out.solved = true;
+  out.status = PlanStatus::solved;
   return out;
 }
 

@@ -1,10 +1,12 @@
 #include "cliffhop/planner/scenario.hpp"
 
+#include "cliffhop/core/check_fields.hpp"
 #include "cliffhop/core/error.hpp"
 
 namespace cliffhop::planner {
 
 void Scenario::resolve() {
+  checkFields(*this);
   try {
     robot.validate();
   } catch (const InputError& e) {
@@ -26,6 +28,7 @@ void Scenario::resolve() {
   } catch (const InputError& e) {
     throw e.underKey("formation");
   }
+  plan.validate(formation.robots);
 }
 
 Scenario defaultScenario() {

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "field_io.hpp"
+#include "cliffhop/planner/field_io.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -107,5 +107,7 @@ std::vector<ParameterRow> parameterTable(const Scenario& scenario) {
   Scenario::describe(scenario, w);
   return rows;
 }
+
+Scenario Scenario::fromFile(const std::filesystem::path& path) { return loadScenario(path); }
 
 }  // namespace cliffhop::planner

@@ -65,4 +65,20 @@ void FlatWallSites::near(const Eigen::Vector3d& p, double radius,
   }
 }
 
+FlatWallSites flatWallFor(const Scenario& s, double spines, double z_top, double spacing) {
+  double x_min = 0.0, x_max = 0.0, z_min = 0.0;
+  for (const auto& p : s.formation.positions) {
+    x_min = std::min(x_min, p.x());
+    x_max = std::max(x_max, p.x());
+    z_min = std::min(z_min, p.z());
+  }
+  return {x_min - 1.0,
+          x_max + 1.0,
+          z_min - 0.5,
+          z_top,
+          spacing,
+          dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
+                                            s.microspines.pull_off_fraction)};
+}
+
 }  // namespace cliffhop::planner

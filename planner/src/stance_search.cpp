@@ -21,10 +21,11 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
                            const std::vector<std::uint32_t>& start, double goal_height,
                            const SearchOptions& o, const std::function<bool()>& stop) {
   if (!(o.heuristic_weight >= 1.0)) {
-    throw InputError("must be >= 1, got " + formatNumber(o.heuristic_weight), "heuristic_weight");
+    throw InputError("must be >= 1, got " + formatNumber(o.heuristic_weight),
+                     "plan.heuristic_weight");
   }
   if (!(o.time_limit >= 0.0)) {
-    throw InputError("must be >= 0, got " + formatNumber(o.time_limit), "--time-limit");
+    throw InputError("must be >= 0, got " + formatNumber(o.time_limit), "plan.time_limit_s");
   }
   ClimbRules rules;
   rules.reach = o.reach;
@@ -56,12 +57,17 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   const auto t0 = std::chrono::steady_clock::now();
   StanceVerdict first = problem->arrive(start);
   if (!first.valid) {
+    out.status = PlanStatus::invalid_start;
     out.reason = "the start stance is not valid: " + first.reason;
     return out;
   }
   const ob::PlannerStatus status = setup.simpleSetup().solve(ptc);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  // OMPL reports TIMEOUT for a search that ran out of moves too: only the condition itself
+  // says whether the limit ended it.
+  out.status = status == ob::PlannerStatus::EXACT_SOLUTION ? PlanStatus::solved
+               : ptc()                                     ? PlanStatus::time_limit
+                                                           : PlanStatus::no_route;
   for (const auto& [why, count] : problem->rejections()) out.rejections.emplace_back(why, count);
   std::sort(out.rejections.begin(), out.rejections.end(),
             [](const auto& a, const auto& b) { return a.second > b.second; });
@@ -89,7 +95,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     out.best_height = std::max(out.best_height, problem->heightClimbed(st.stance));
     out.path.push_back(std::move(st));
   }
-  if (!out.solved) {
+  if (!out.solved()) {
     if (ours && !ours->lastReason().empty()) {
       out.reason = ours->lastReason();
     } else {
@@ -173,6 +179,7 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
   plan.goal_height = goal_height;
   plan.scenario = s;
   if (search.path.empty()) {
+    out.status = search.status;
     out.reason = search.reason;
     return out;
   }
@@ -184,11 +191,12 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
   const std::size_t failed = solvePath(s, sites, search.path, plan, mass, clock, robot, why);
   plan.computeTotals();
   if (failed > 0) {
+    out.status = PlanStatus::unsolved_hops;
     out.reason = "step " + std::to_string(failed) + " of the search's path: " + why;
     return out;
   }
-  out.solved = search.solved;
-  if (!out.solved) out.reason = search.reason;
+  out.status = search.status;
+  if (!out.solved()) out.reason = search.reason;
   return out;
 }
 
@@ -221,11 +229,12 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     const std::size_t failed =
         solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before);
     if (failed == 0) {
-      out.solved = found.solved;
-      if (!out.solved) out.reason = found.reason;
+      out.status = found.status;
+      if (!out.solved()) out.reason = found.reason;
       break;
     }
     if (repairs >= max_repairs) {
+      out.status = PlanStatus::unsolved_hops;
       out.reason = std::to_string(repairs) + " hops could not be solved exactly; the last: " + why;
       break;
     }

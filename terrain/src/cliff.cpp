@@ -92,29 +92,29 @@ void CliffParams::validate() const {
                          formatNumber(rough_fraction + fine_fraction),
                      "fine_fraction");
   }
-  const double columns = (width / resolution) * (height / resolution);
+  const double columns = (width_m / resolution_m) * (height_m / resolution_m);
   if (columns > kMaxColumns) {
     throw InputError("gives " + formatNumber(columns, 3) + " surface columns for a " +
-                         formatNumber(width) + " m x " + formatNumber(height) +
+                         formatNumber(width_m) + " m x " + formatNumber(height_m) +
                          " m wall, more than " + formatNumber(kMaxColumns) +
                          ": use a coarser resolution or a smaller wall",
                      "resolution_m");
   }
-  if (width < 2.0 * resolution || height < 2.0 * resolution) {
+  if (width_m < 2.0 * resolution_m || height_m < 2.0 * resolution_m) {
     throw InputError(
-        "must be at most half of width_m and height_m, got " + formatNumber(resolution),
+        "must be at most half of width_m and height_m, got " + formatNumber(resolution_m),
         "resolution_m");
   }
   // The wall recedes (or leans out) by height |cot(slope)|, plus relief and features.
   const double reach =
-      std::max(width, height) +
-      height * std::abs(std::cos(slope_deg * kDegToRad) / std::sin(slope_deg * kDegToRad)) +
-      10.0 * relief + 20.0;
-  if (reach / resolution > kMaxKeys) {
+      std::max(width_m, height_m) +
+      height_m * std::abs(std::cos(slope_deg * kDegToRad) / std::sin(slope_deg * kDegToRad)) +
+      10.0 * relief_m + 20.0;
+  if (reach / resolution_m > kMaxKeys) {
     throw InputError(
         "is too fine for a wall of this size: the octree reaches 32768 voxels "
         "each side of the origin, the wall spans " +
-            formatNumber(reach / resolution, 3),
+            formatNumber(reach / resolution_m, 3),
         "resolution_m");
   }
   const std::pair<const char*, const WmParams*> micro[] = {
@@ -133,13 +133,13 @@ Terrain generateCliff(const CliffParams& p, const MicrospineParams& spines,
                       const ProgressFn& progress) {
   p.validate();
   const auto report = [&](double f) {
-    if (progress) progress(f);
+    if (progress) progress(f, {});
   };
   report(0.0);
   Grid g;
-  g.r = p.resolution;
-  g.nx = std::max(2, static_cast<int>(std::lround(p.width / g.r)));
-  g.nz = std::max(2, static_cast<int>(std::lround(p.height / g.r)));
+  g.r = p.resolution_m;
+  g.nx = std::max(2, static_cast<int>(std::lround(p.width_m / g.r)));
+  g.nz = std::max(2, static_cast<int>(std::lround(p.height_m / g.r)));
   const std::size_t n = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.nz);
   const double width = g.nx * g.r;
   const double height = g.nz * g.r;
@@ -159,7 +159,7 @@ Terrain generateCliff(const CliffParams& p, const MicrospineParams& spines,
   // 2. Micro-roughness regions: Voronoi cells of jittered seeds, one class each.
   std::vector<std::uint8_t> cls(n, kClassRock);
   {
-    const double s = p.region_size;
+    const double s = p.region_size_m;
     const int cx = static_cast<int>(std::ceil(width / s)) + 1;
     const int cz = static_cast<int>(std::ceil(height / s)) + 1;
     struct Seed {
@@ -233,14 +233,14 @@ Terrain generateCliff(const CliffParams& p, const MicrospineParams& spines,
     WmParams relief;
     relief.fractal_dimension = 2.3;
     relief.roughness = 1e-2;
-    relief.sample_length = p.relief_wavelength;
+    relief.sample_length = p.relief_wavelength_m;
     relief.gamma = 1.5;
     relief.ridges = 8;
     relief.smallest_wavelength =
-        std::min(std::max(4.0 * g.r, p.relief_wavelength / 1000.0), 0.5 * p.relief_wavelength);
+        std::min(std::max(4.0 * g.r, p.relief_wavelength_m / 1000.0), 0.5 * p.relief_wavelength_m);
     relief.seed = p.seed;
     const WmSurface surface(relief);
-    const double scale = p.relief > 0.0 ? p.relief / wmRms(relief) : 0.0;
+    const double scale = p.relief_m > 0.0 ? p.relief_m / wmRms(relief) : 0.0;
     const WmProfileBasis basis(surface, 0.0, g.r);
     const double cot = std::cos(p.slope_deg * kDegToRad) / std::sin(p.slope_deg * kDegToRad);
     std::vector<double> z(static_cast<std::size_t>(g.nx)), dz(z.size()), d2z(z.size());

@@ -140,11 +140,11 @@ Terrain fromVoxels(std::shared_ptr<octomap::OcTree> tree, const std::vector<std:
       static_cast<octomap::key_type>(kx0), 0, static_cast<octomap::key_type>(kz0)));
   auto field =
       std::make_shared<const HeightField>(origin.x(), origin.z(), res, nx, nz, std::move(h));
-  if (progress) progress(0.4);
+  if (progress) progress(0.4, {});
 
   std::vector<RegionClass> classes{{"scan", params.micro, {}}};
   rateRegionClasses(classes, spines, params.sites);
-  if (progress) progress(0.7);
+  if (progress) progress(0.7, {});
 
   const std::vector<std::size_t> chosen = spreadSites(centres, params.sites.spacing);
   const CubeGrid grid(centres, params.sites.normal_radius);
@@ -172,7 +172,7 @@ Terrain fromVoxels(std::shared_ptr<octomap::OcTree> tree, const std::vector<std:
     const Eigen::Vector3d on_plane = p - (p - mean).dot(normal) * normal;
     sites.push_back(makeSite(on_plane, normal, 0, classes, params.sites));
   }
-  if (progress) progress(1.0);
+  if (progress) progress(1.0, {});
   return Terrain(std::move(tree), std::move(field), std::move(classes), std::move(sites),
                  params.sites);
 }
@@ -215,7 +215,7 @@ Terrain terrainFromPoints(std::span<const Eigen::Vector3d> points, const ImportP
   for (std::uint64_t k : keys) tree->setNodeValue(unpack(k), occupied, true);
   tree->updateInnerOccupancy();
   tree->prune();
-  if (progress) progress(0.2);
+  if (progress) progress(0.2, {});
   return fromVoxels(std::move(tree), keys, params, spines, progress);
 }
 

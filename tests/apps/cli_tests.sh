@@ -127,7 +127,7 @@ check "hop json keys" python3 - "$tmp/out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 for k in ["body", "rise_m", "propellant_kg", "flight_time_s", "burn_time_s", "impulsive_bound_kg",
-          "solver", "status", "solve_time_s", "cross_check", "validation"]:
+          "solver", "status", "wall_time_s", "cross_check", "validation"]:
     assert k in d, k
 assert d["status"] == "optimal" and d["body"] == "mars"
 assert abs(d["propellant_kg"] - 0.005) < 5e-5, d["propellant_kg"]        # the paper's 5 g
@@ -179,7 +179,7 @@ check "budget all hopping named" has "'--hop-at-once' must be in [1, 3]" "$tmp/e
 check "budget weak throttle exits 3" run 3 budget --throttle 0.5
 check "budget bad accounting exits 2" run 2 budget --accounting optimistic
 
-# cliffhop budget, optimised (planner/gait_optimizer.hpp): longer hops at full thrust climb
+# cliffhop budget, optimised (analysis/gait_optimizer.hpp): longer hops at full thrust climb
 # farther on the same propellant, up to the longest hop whose stances hold; what binds.
 check "budget optimised json" run 0 budget --json
 cp "$tmp/out" "$tmp/budget.json"
@@ -191,7 +191,7 @@ o, aware = d["optimised"], d["mass_aware"]["climb_m"]
 assert d["given_gait_valid"] and o["feasible"] and o["throttle"] == 1.0, o
 assert 1.27 < o["hop_rise_m"] <= o["rise_bound_m"] + 1e-12, o
 assert o["climb_m"] > 1.2 * aware and o["contingency_margin"] >= 1.0, o
-assert abs(d["gain_m"] - (o["climb_m"] - aware)) < 1e-9 and abs(d["gain_pct"] - 100 * d["gain_m"] / aware) < 1e-9
+assert abs(d["gain_m"] - (o["climb_m"] - aware)) < 1e-9 and abs(d["gain_percent"] - 100 * d["gain_m"] / aware) < 1e-9
 assert abs(d["gain_over_first_hop_count_m"] - (o["climb_m"] - 254.0)) < 1e-9
 assert "thrust_limit" in o["binding"] and o["rise_bound_limit"] in o["binding"], o["binding"]
 assert len(o["binding_text"]) == len(o["binding"])
@@ -561,9 +561,9 @@ check "tradestudy overlap count message" has "'--overlap-count' is only read wit
 
 # The planners on OMPL: our stance search, OMPL's control planners, the objectives.
 check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json
-check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['solved'] and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
+check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['status']=='solved' and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
 check "plan rrt (OMPL) json" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --json
-check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['solved'] and d['planner']=='rrt'"
+check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['planner']=='rrt'"
 check "plan weighted objective" run 0 plan --planner stance-search --objective weighted --weights 1,0.001,0.01 --goal-height 1.5
 check "plan two at once" run 0 plan --planner stance-search --hop-at-once 2 --goal-height 1.5
 check "plan weighted without weights exits 2" run 2 plan --planner stance-search --objective weighted

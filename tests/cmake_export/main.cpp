@@ -1,18 +1,22 @@
-// Uses every exported module through the installed headers and libraries.
-#include <cmath>
-#include <cstdio>
-
-#include <cliffhop/core/version.hpp>
-#include <cliffhop/dynamics/body.hpp>
-#include <cliffhop/planner/scenario_io.hpp>
-#include <cliffhop/terrain/microspine_params.hpp>
-
+// A user's first program, built against the installed package only: the README's example of
+// the entry point, as written there. It plans a climb up a generated cliff (terrain, OMPL's
+// stance search, Ipopt's hops) and proves it by simulation.
+// clang-format off
+#include <cliffhop/cliffhop.hpp>
+#include <iostream>
 int main() {
-  const auto s = cliffhop::planner::parseScenario("body: moon\nformation: {robots: 6}\n", "inline");
-  const auto mars = cliffhop::dynamics::findBody("mars");
-  const cliffhop::terrain::MicrospineParams spines;
-  const bool ok = s.body.name == "moon" && s.formation.positions.size() == 6 && mars &&
-                  std::abs(mars->surface_gravity - 3.71) < 1e-12 && spines.capacity_mean == 1.5;
-  std::printf("consumer of cliffhop %s: %s\n", cliffhop::kVersion, ok ? "ok" : "WRONG");
-  return ok ? 0 : 1;
+  using namespace cliffhop;
+  Scenario scenario;                       // the built-in default; Scenario::fromFile(path) reads YAML
+  TerrainSpec spec;
+  spec.width_m = 10; spec.height_m = 30; spec.seed = 1;
+  Terrain terrain = Terrain::generate(spec); // or Terrain::load("cliff.bt"), Terrain::flatWall(...)
+  ClimbPlanner planner(scenario, terrain);
+  PlanRequest request;
+  request.goal_height_m = 5;
+  PlanResult result = planner.plan(request);
+  if (result.status != PlanStatus::solved) { std::cerr << result.reason << '\n'; return 3; }
+  SimulationResult sim = simulate(scenario, terrain, result.plan);
+  std::cout << result.plan.hops.size() << " hops, simulated: " << sim.succeeded << '\n';
+  return sim.succeeded ? 0 : 1;
 }
+// clang-format on

@@ -4,20 +4,14 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/dynamics/burn_coast.hpp"
+#include "gait_scenario.hpp"
 
 namespace cliffhop::planner {
 namespace {
 
 using ::testing::HasSubstr;
 
-// Tethers long and soft enough for the paper's 1.27 m hops in its 1.5 m square.
-Scenario gaitScenario() {
-  Scenario s = defaultScenario();
-  s.tethers.rest_length = 1.5;
-  s.tethers.stiffness = 30.0;
-  s.tethers.max_length = 3.0;
-  return s;
-}
+using test::gaitScenario;
 
 FlatWallSites wall(double height, double shear = 40.0) {
   return FlatWallSites(-0.5, 2.0, -0.2, height, 0.01,
@@ -28,7 +22,7 @@ TEST(FixedGait, ThePapersGaitUpAFlatWall) {
   const Scenario s = gaitScenario();
   const FlatWallSites sites = wall(10.0);
   const PlanResult r = planFixedGait(s, sites, 5.0);
-  ASSERT_TRUE(r.solved) << r.reason;
+  ASSERT_TRUE(r.solved()) << r.reason;
   // Each round of 4 hops lifts the formation 1.27 m: 4 rounds to pass 5 m.
   EXPECT_EQ(r.plan.hops.size(), 16u);
   EXPECT_NEAR(r.plan.totals.height_climbed, 4 * 1.27, 1e-9);
@@ -53,14 +47,14 @@ TEST(FixedGait, TwoAtOnceTakesHalfTheTime) {
   const FlatWallSites sites = wall(10.0);
   const PlanResult one = planFixedGait(gaitScenario(), sites, 2.0);
   const PlanResult two = planFixedGait(gaitScenario(), sites, 2.0, o);
-  ASSERT_TRUE(one.solved && two.solved) << one.reason << two.reason;
+  ASSERT_TRUE(one.solved() && two.solved()) << one.reason << two.reason;
   EXPECT_NEAR(two.plan.totals.time, one.plan.totals.time / 2.0, 0.05);
 }
 
 TEST(FixedGait, SaysWhereItGotStuckAndWhy) {
   const FlatWallSites sites = wall(3.0);  // the wall's sites end at 3 m
   const PlanResult r = planFixedGait(gaitScenario(), sites, 5.0);
-  EXPECT_FALSE(r.solved);
+  EXPECT_FALSE(r.solved());
   EXPECT_THAT(r.reason, HasSubstr("finds no usable grip site"));
   EXPECT_THAT(r.reason, HasSubstr("stuck at height"));
   EXPECT_FALSE(r.plan.hops.empty());
@@ -68,7 +62,7 @@ TEST(FixedGait, SaysWhereItGotStuckAndWhy) {
   // 14 N holds a robot's own 11.1 N, not a share of a hanging one's as well.
   const FlatWallSites weak = wall(10.0, 14.0);
   const PlanResult w = planFixedGait(gaitScenario(), weak, 5.0);
-  EXPECT_FALSE(w.solved);
+  EXPECT_FALSE(w.solved());
   EXPECT_THAT(w.reason, HasSubstr("contingency"));
 }
 

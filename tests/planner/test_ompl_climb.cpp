@@ -148,7 +148,7 @@ TEST(ClimbProblem, TheCoarseRouteGoesRoundASlabThroughItsGap) {
   SearchOptions o;
   o.max_expansions = 50000;
   const SearchResult r = searchStances(s, wall, marsTable(), start, 7.0, o);
-  ASSERT_TRUE(r.solved) << r.reason;
+  ASSERT_TRUE(r.solved()) << r.reason;
   for (const SearchStep& step : r.path) {
     for (std::uint32_t site : step.stance) EXPECT_TRUE(wall.site(site).usable);
   }
@@ -248,7 +248,7 @@ TEST(ClimbPlanners, OmplsControlPlannersClimbAShortWallOnTheSameProblem) {
     std::string why;
     const SearchResult r =
         searchStances(c.scenario, c.sites, marsTable(), c.problem->start(), 0.8, o);
-    ASSERT_TRUE(r.solved) << name << ": " << r.reason;
+    ASSERT_TRUE(r.solved()) << name << ": " << r.reason;
     EXPECT_EQ(r.planner, name);
     // Every step is one robot's allowed hop into a valid stance.
     const StanceChecker check(c.scenario, c.sites);
@@ -268,14 +268,14 @@ TEST(ClimbPlanners, TwoRobotsHopTogetherWhenAsked) {
   o.hop_at_once = 2;
   const SearchResult r =
       searchStances(c.scenario, c.sites, marsTable(), c.problem->start(), 2.0, o);
-  ASSERT_TRUE(r.solved) << r.reason;
+  ASSERT_TRUE(r.solved()) << r.reason;
   for (std::size_t k = 1; k < r.path.size(); ++k) {
     EXPECT_LE(r.path[k].robots.size(), 2U);
     EXPECT_EQ(r.path[k].costs.size(), r.path[k].robots.size());
   }
   const PlanResult plan =
       planFromSearch(c.scenario, c.sites, r, 2.0, "stance-search", "propellant");
-  ASSERT_TRUE(plan.solved) << plan.reason;
+  ASSERT_TRUE(plan.solved()) << plan.reason;
   // Hops of one step start together.
   bool together = false;
   for (std::size_t h = 1; h < plan.plan.hops.size(); ++h) {
@@ -284,14 +284,14 @@ TEST(ClimbPlanners, TwoRobotsHopTogetherWhenAsked) {
   EXPECT_TRUE(together);
 }
 
-TEST(ClimbPlanners, UnknownPlannerNamesTheOption) {
+TEST(ClimbPlanners, UnknownPlannerNamesTheField) {
   const Climb c(1.0);
   ompl_climb::ClimbSetup setup(c.problem);
   try {
     (void)setup.makePlanner("prm");
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--planner"));
+    EXPECT_THAT(e.what(), HasSubstr("plan.planner"));
     EXPECT_THAT(e.what(), HasSubstr("prm"));
   }
 }

@@ -37,7 +37,7 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   const Wall w;
   SearchOptions o;
   const SearchResult r = searchStances(w.scenario, w.sites, marsTable(), w.start, 5.0, o);
-  ASSERT_TRUE(r.solved) << r.reason;
+  ASSERT_TRUE(r.solved()) << r.reason;
   EXPECT_GE(r.best_height, 5.0);
   // Every step moves one robot up, and every stance on the path is a valid one.
   const StanceChecker check(w.scenario, w.sites);
@@ -50,9 +50,9 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   }
   const PlanResult plan =
       planFromSearch(w.scenario, w.sites, r, 5.0, "stance-search", "propellant");
-  ASSERT_TRUE(plan.solved) << plan.reason;
+  ASSERT_TRUE(plan.solved()) << plan.reason;
   const PlanResult gait = planFixedGait(w.scenario, w.sites, 5.0);
-  ASSERT_TRUE(gait.solved) << gait.reason;
+  ASSERT_TRUE(gait.solved()) << gait.reason;
   double searched = 0.0, fixed = 0.0;
   for (double p : plan.plan.totals.propellant_used) searched += p;
   for (double p : gait.plan.totals.propellant_used) fixed += p;
@@ -68,7 +68,7 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
   const Wall w;
   const SearchOptions o;
   const SearchResult free = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, o);
-  ASSERT_TRUE(free.solved) << free.reason;
+  ASSERT_TRUE(free.solved()) << free.reason;
   ASSERT_GE(free.path.size(), 2u);
   const int r = free.path[1].robots.front();
   const auto ru = static_cast<std::size_t>(r);
@@ -76,7 +76,7 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
   SearchOptions banned = o;
   banned.banned_hops = {first};
   const SearchResult again = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, banned);
-  ASSERT_TRUE(again.solved) << again.reason;
+  ASSERT_TRUE(again.solved()) << again.reason;
   for (std::size_t k = 1; k < again.path.size(); ++k) {
     for (int q : again.path[k].robots) {
       const auto qu = static_cast<std::size_t>(q);
@@ -86,7 +86,7 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
   // On the flat wall every hop solves: planClimb is the search and its exact hops.
   const PlanResult plan =
       planClimb(w.scenario, w.sites, marsTable(), w.start, 3.0, o, "propellant");
-  ASSERT_TRUE(plan.solved) << plan.reason;
+  ASSERT_TRUE(plan.solved()) << plan.reason;
   EXPECT_EQ(plan.repairs, 0);
   EXPECT_EQ(plan.plan.hops.size(), free.path.size() - 1);
   EXPECT_GE(plan.plan.totals.height_climbed, 3.0);
@@ -102,8 +102,8 @@ TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {
   time.objective = SearchObjective{0.0, 1.0, 0.0};
   const SearchResult a = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, prop);
   const SearchResult b = searchStances(w.scenario, w.sites, marsTable(), w.start, 1.5, time);
-  ASSERT_TRUE(a.solved) << a.reason << " after " << a.expansions;
-  ASSERT_TRUE(b.solved) << b.reason;
+  ASSERT_TRUE(a.solved()) << a.reason << " after " << a.expansions;
+  ASSERT_TRUE(b.solved()) << b.reason;
   double ta = 0.0, tb = 0.0;
   for (const auto& s : a.path)
     for (const auto& c : s.costs) ta += c.flight_time;
@@ -123,7 +123,7 @@ TEST(StanceSearch, SaysWhereItGotStuck) {
   // Sites end at 12 m; the goal is above them.
   const SearchResult r =
       searchStances(w.scenario, w.sites, marsTable(), w.start, 20.0, SearchOptions{});
-  EXPECT_FALSE(r.solved);
+  EXPECT_FALSE(r.solved());
   EXPECT_THAT(r.reason, HasSubstr("stuck at height"));
   EXPECT_GT(r.best_height, 10.0) << r.reason;
 }

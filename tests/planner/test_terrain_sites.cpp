@@ -16,8 +16,8 @@ namespace {
 std::shared_ptr<const terrain::Terrain> smallCliff() {
   static const auto t = [] {
     terrain::CliffParams cp;
-    cp.width = 12.0;
-    cp.height = 24.0;
+    cp.width_m = 12.0;
+    cp.height_m = 24.0;
     cp.seed = 3;
     return std::make_shared<const terrain::Terrain>(
         terrain::generateCliff(cp, defaultScenario().microspines));
@@ -64,9 +64,9 @@ TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
   const auto start = startStance(s, sites, 0.35, why);
   ASSERT_FALSE(start.empty()) << why;
   const SearchResult found = searchStances(s, sites, table, start, 8.0, SearchOptions{});
-  ASSERT_TRUE(found.solved) << found.reason;
+  ASSERT_TRUE(found.solved()) << found.reason;
   const PlanResult plan = planFromSearch(s, sites, found, 8.0, "stance-search", "propellant");
-  ASSERT_TRUE(plan.solved) << plan.reason;
+  ASSERT_TRUE(plan.solved()) << plan.reason;
   EXPECT_GE(plan.plan.totals.height_climbed, 8.0 - 0.35);
   // Each exact hop is flown alone in the 6-DOF model: the plan says how far it lands from its
   // site open-loop (the PD loop lagging the thrust's turns), and most land within centimetres.

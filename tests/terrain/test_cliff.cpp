@@ -15,8 +15,8 @@ using namespace cliffhop::terrain;
 /// A small cliff with a quick rating, for unit tests.
 CliffParams small(double w = 8.0, double h = 20.0) {
   CliffParams p;
-  p.width = w;
-  p.height = h;
+  p.width_m = w;
+  p.height_m = h;
   p.sites.rating_spines = 24;
   p.sites.rating_resamples = 200;
   return p;
@@ -48,7 +48,7 @@ TEST(Cliff, SameSeedSameCliffOtherSeedOtherCliff) {
 
 TEST(Cliff, WallFrameAndOctree) {
   CliffParams p = small();
-  p.relief = 0.2;
+  p.relief_m = 0.2;
   const Terrain t = generateCliff(p);
   const auto s = t.stats();
   EXPECT_NEAR(s.resolution, 0.1, 1e-12);
@@ -69,7 +69,7 @@ TEST(Cliff, WallFrameAndOctree) {
 TEST(Cliff, SlopeLeansTheWall) {
   CliffParams p = small();
   p.slope_deg = 60.0;
-  p.relief = 0.0;
+  p.relief_m = 0.0;
   p.ledges_per_1000m2 = p.overhangs_per_1000m2 = p.cracks_per_1000m2 = p.slabs_per_1000m2 = 0.0;
   const Terrain t = generateCliff(p);
   const double cot = 1.0 / std::tan(60.0 * cliffhop::kDegToRad);
@@ -81,7 +81,7 @@ TEST(Cliff, SlopeLeansTheWall) {
 TEST(Cliff, OverhangsAreWeakAndSlabsUnusable) {
   CliffParams p = small();
   p.slope_deg = 115.0;  // the whole wall leans out 25 deg
-  p.relief = 0.0;
+  p.relief_m = 0.0;
   p.ledges_per_1000m2 = p.overhangs_per_1000m2 = p.cracks_per_1000m2 = p.slabs_per_1000m2 = 0.0;
   p.rough_fraction = p.fine_fraction = 0.0;  // all ordinary rock
   const Terrain over = generateCliff(p);
@@ -134,16 +134,16 @@ TEST(Cliff, FeaturesMakeLedgesAndRegions) {
 
 TEST(Cliff, BadParametersNameTheKey) {
   CliffParams p = small();
-  p.resolution = 0.0;
+  p.resolution_m = 0.0;
   EXPECT_EQ(keyOf(p), "resolution_m");
   p = small();
-  p.width = -3.0;
+  p.width_m = -3.0;
   EXPECT_EQ(keyOf(p), "width_m");
   p = small();
-  p.height = std::nan("");
+  p.height_m = std::nan("");
   EXPECT_EQ(keyOf(p), "height_m");
   p = small();
-  p.resolution = 0.001;  // 1.6e8 columns
+  p.resolution_m = 0.001;  // 1.6e8 columns
   EXPECT_EQ(keyOf(p), "resolution_m");
   p = small();
   p.rough_fraction = 0.7;
@@ -162,7 +162,7 @@ TEST(Cliff, BadParametersNameTheKey) {
 TEST(Cliff, ReportsProgress) {
   double last = -1.0;
   bool monotone = true;
-  (void)generateCliff(small(4.0, 8.0), {}, [&](double f) {
+  (void)generateCliff(small(4.0, 8.0), {}, [&](double f, const std::string&) {
     monotone = monotone && f >= last;
     last = f;
   });

@@ -14,8 +14,8 @@ using namespace cliffhop::terrain;
 const Terrain& smallCliff() {
   static const Terrain t = [] {
     CliffParams p;
-    p.width = 6.0;
-    p.height = 10.0;
+    p.width_m = 6.0;
+    p.height_m = 10.0;
     p.ledges_per_1000m2 = 30.0;
     p.sites.rating_spines = 8;
     p.sites.rating_resamples = 50;

@@ -24,8 +24,8 @@ fs::path scratch(const std::string& name) {
 const Terrain& smallCliff() {
   static const Terrain t = [] {
     CliffParams p;
-    p.width = 6.0;
-    p.height = 12.0;
+    p.width_m = 6.0;
+    p.height_m = 12.0;
     p.ledges_per_1000m2 = 20.0;
     p.sites.rating_spines = 24;
     p.sites.rating_resamples = 200;

@@ -66,7 +66,7 @@ ob::PlannerPtr ClimbSetup::makePlanner(const std::string& name) const {
   std::string known;
   for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown planner '" + name + "' (known: fixed-gait, " + known + ")",
-                   "--planner");
+                   "plan.planner");
 }
 
 std::vector<ClimbSetup::Step> ClimbSetup::solutionSteps() const {

@@ -22,6 +22,7 @@
 /// be read without the manual. Values are SI unless the key says otherwise.
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -97,5 +98,14 @@ struct Choice {
   std::string_view name;
   E value;
 };
+
+/// The name of \p value in \p names ("?" for a value the list does not name).
+template <class E, std::size_t K>
+[[nodiscard]] std::string choiceName(const Choice<E> (&names)[K], E value) {
+  for (const auto& c : names) {
+    if (c.value == value) return std::string(c.name);
+  }
+  return "?";
+}
 
 }  // namespace cliffhop

@@ -2,7 +2,7 @@
 /// \file formation_tethers.hpp
 /// The tether forces on the robots of a moving formation with a massless hub held in
 /// quasi-static equilibrium: the right-hand side's tether part in a simulation of the whole
-/// formation (planner/climb_simulation.hpp).
+/// formation (simulation/climb_simulation.hpp).
 ///
 /// Hub. At every evaluation the hub (node 0, when the topology has one) is put where its
 /// springs balance: the minimum of the convex energy sum k (L - L0)_+^2 / 2 over its tethers,

@@ -24,23 +24,12 @@ struct FixedGaitOptions {
   StanceOptions stance{};    ///< what a valid stance must satisfy
 };
 
-/// Progress of a long planning run: hops planned so far and the formation's height [m].
-using PlanProgress = std::function<void(std::size_t hops, double height)>;
-
-/// The outcome of a planner.
-struct PlanResult {
-  bool solved{false};  ///< the goal was reached
-  std::string reason;  ///< when not: where the search got stuck and why
-  Plan plan;           ///< the hops planned (up to where it stopped, when not solved)
-  int repairs{0};      ///< hops the search planned round because no exact solve made them
-};
-
 /// Plan the climb of \p scenario's formation to \p goal_height [m] above its start on
 /// \p sites with the fixed gait. The formation starts on the usable sites nearest its
 /// scenario positions (projected onto the wall).
 [[nodiscard]] PlanResult planFixedGait(const Scenario& scenario, const SiteSource& sites,
                                        double goal_height, const FixedGaitOptions& options = {},
-                                       const PlanProgress& progress = {});
+                                       const ProgressFn& progress = {});
 
 /// The start stance: for every robot the usable site nearest its scenario position projected
 /// onto the wall, within \p radius [m]. Empty, with \p why set, when a robot has none.

@@ -5,6 +5,7 @@
 /// `cliffhop simulate`; the JSON carries the whole resolved scenario, so a plan file is all a
 /// simulation needs (with the terrain file it names).
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -13,6 +14,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "cliffhop/core/fields.hpp"
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::planner {
@@ -78,6 +81,32 @@ struct Plan {
 
   /// Fill \ref totals from the hops.
   void computeTotals();
+};
+
+/// How a planner's run ended.
+enum class PlanStatus {
+  solved,         ///< every robot reached the goal
+  invalid_start,  ///< a robot has no usable site near its start, or the start stance fails
+  no_route,       ///< the planner ran out of moves that keep the stance valid (see the reason)
+  time_limit,     ///< the planner's time limit ended the search before it reached the goal
+  unsolved_hops,  ///< the search's hops could not be solved exactly, even planned round
+};
+/// The names of PlanStatus in JSON and messages (`"status": "no_route"`).
+inline constexpr Choice<PlanStatus> kPlanStatusNames[] = {
+    {"solved", PlanStatus::solved},
+    {"invalid_start", PlanStatus::invalid_start},
+    {"no_route", PlanStatus::no_route},
+    {"time_limit", PlanStatus::time_limit},
+    {"unsolved_hops", PlanStatus::unsolved_hops},
+};
+
+/// The outcome of a planner.
+struct PlanResult {
+  PlanStatus status{PlanStatus::no_route};
+  std::string reason;  ///< when not solved: where the planner stopped and why
+  Plan plan;           ///< the hops planned (up to where it stopped, when not solved)
+  int repairs{0};      ///< hops the search planned round because no exact solve made them
+  [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }
 };
 
 /// The plan as JSON (schema "cliffhop_plan": 1).

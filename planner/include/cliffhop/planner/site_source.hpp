@@ -13,6 +13,7 @@
 
 #include "cliffhop/dynamics/hop_request.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::planner {
 
@@ -75,5 +76,12 @@ class FlatWallSites final : public SiteSource {
   int nx_{0}, nz_{0};
   std::vector<PlannerSite> sites_;
 };
+
+/// The flat wall of a climb of \p scenario's formation: sites every \p spacing [m] from 1 m
+/// either side of the formation and 0.5 m below its lowest robot up to \p z_top [m], each
+/// holding \p spines engaged spines of the scenario's microspines (isotropic shear, the skin's
+/// pull-off fraction). The one place the paper's idealised wall is built.
+[[nodiscard]] FlatWallSites flatWallFor(const Scenario& scenario, double spines, double z_top,
+                                        double spacing);
 
 }  // namespace cliffhop::planner

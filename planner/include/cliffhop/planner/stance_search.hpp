@@ -54,7 +54,7 @@ struct SearchStep {
 
 /// The outcome of a search.
 struct SearchResult {
-  bool solved{false};
+  PlanStatus status{PlanStatus::no_route};
   std::string reason;            ///< when not: where the search got stuck and why
   std::string planner;           ///< which planner ran
   std::vector<SearchStep> path;  ///< from the start stance to the goal (or as far as it got)
@@ -64,6 +64,7 @@ struct SearchResult {
   double seconds{0.0};           ///< time the planner ran [s]
   /// Why moves were refused, most frequent first: the search's view of where it is stuck.
   std::vector<std::pair<std::string, std::size_t>> rejections;
+  [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }
 };
 
 /// Search for stances from \p start until every robot's site is \p goal_height [m] above the

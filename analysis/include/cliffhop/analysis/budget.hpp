@@ -10,7 +10,7 @@
 
 #include "cliffhop/planner/scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 /// How the propellant of successive hops is counted.
 enum class PropellantAccounting {
@@ -58,7 +58,7 @@ struct ClimbBudget {
 
 /// The budget of \p gait for \p scenario's formation, body and robot, with \p propellant [kg]
 /// per robot. Throws InputError for a gait outside its ranges.
-[[nodiscard]] ClimbBudget fixedGaitBudget(const Scenario& scenario, double propellant,
+[[nodiscard]] ClimbBudget fixedGaitBudget(const planner::Scenario& scenario, double propellant,
                                           const GaitOptions& gait);
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

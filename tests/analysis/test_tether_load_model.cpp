@@ -1,4 +1,4 @@
-#include "cliffhop/planner/tether_load_model.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,12 +8,12 @@
 
 #include "cliffhop/core/error.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 // The stiff, pretensioned X of examples/mars-4-taut-x.yaml: 1 m tethers, 200 N/m.
-Scenario tautX() {
-  Scenario s = defaultScenario();
+planner::Scenario tautX() {
+  planner::Scenario s = planner::defaultScenario();
   s.tethers.stiffness = 200.0;
   s.tethers.damping = 5.0;
   s.tethers.rest_length = 1.0;
@@ -28,7 +28,7 @@ constexpr double kW = 3.0 * 3.71;  // the paper's robot on Mars [N]
 TEST(TetherLoadModel, TwoRobotsHoldTwoWeightsLikeTheSharedModel) {
   // The default grid of 2: robot 1 at (0,0,1.5) above robot 2 at the origin, the hub between
   // them and both tethers slack (0.75 m < 1 m). Whichever fails hangs below the other.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(m.name(), "tethered");
   for (FailingSet f : {FailingSet{0b01}, FailingSet{0b10}}) {
@@ -42,7 +42,7 @@ TEST(TetherLoadModel, DynamicPeakOfTwoRobotsIsTheSnatchLoad) {
   // A chain of two: robot 1, 1.5 m above robot 2, its tether already stretched s0 = 0.5 m,
   // falls past robot 2 to L0 + x below it. Undamped, energy balance:
   // k x^2 / 2 = k s0^2 / 2 + m g (1.5 + L0 + x).
-  Scenario s = tautX();
+  planner::Scenario s = tautX();
   s.tethers.topology = dynamics::TetherTopology::kChain;
   s.tethers.damping = 0.0;
   const TetherLoadModel m(TetherLoadModel::Kind::kDynamic, s);
@@ -60,7 +60,7 @@ TEST(TetherLoadModel, DynamicPeakOfTwoRobotsIsTheSnatchLoad) {
 
 TEST(TetherLoadModel, MonteCarloOfTheStaticsHasTheSharedCriticalCountForTwoRobots) {
   // Fixed spine capacities of 1.5 N: the anchor holds 2 m g = 22.26 N from S = 15 spines on.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   MonteCarloOptions o;
   o.robots = {2};
@@ -79,7 +79,7 @@ TEST(TetherLoadModel, MonteCarloOfTheStaticsHasTheSharedCriticalCountForTwoRobot
 TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
   // The paper's four: robot 1 (top right) fails; the anchors' loads differ (the shared model
   // would give each 4 m g / 3), and the total is at least the formation's weight.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   const auto loads = m.anchorLoads(4, 0b0001);
   ASSERT_EQ(loads.size(), 3u);
@@ -96,7 +96,7 @@ TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
 }
 
 TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
-  Scenario s = tautX();  // pretension pulls every anchor sideways towards the hub
+  planner::Scenario s = tautX();  // pretension pulls every anchor sideways towards the hub
   TetherLoadOptions o;
   o.grip = GripDirections::kHooks;
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s, o);
@@ -109,7 +109,7 @@ TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
 }
 
 TEST(TetherLoadModel, FormationsWithoutAValidNetworkAreInputErrors) {
-  Scenario s = defaultScenario();
+  planner::Scenario s = planner::defaultScenario();
   s.tethers.topology = dynamics::TetherTopology::kRing;  // the default grid of 6: 3.35 m tether
   const TetherLoadModel ring(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(ring.anchorLoads(4, 0b0001).size(), 3u);
@@ -132,7 +132,7 @@ TEST(TetherLoadModel, FormationsWithoutAValidNetworkAreInputErrors) {
 }
 
 TEST(TetherLoadModel, OverStretchedEquilibriumIsAFall) {
-  Scenario s = defaultScenario();
+  planner::Scenario s = planner::defaultScenario();
   s.tethers.stiffness = 4.0;  // 2 m g / k = 5.6 m of stretch
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   const auto loads = m.anchorLoads(2, 0b01);
@@ -141,4 +141,4 @@ TEST(TetherLoadModel, OverStretchedEquilibriumIsAFall) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -36,10 +36,10 @@
 #include <string>
 #include <vector>
 
-#include "cliffhop/planner/budget.hpp"
+#include "cliffhop/analysis/budget.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 /// What stops a gait variable from going further.
 enum class GaitLimit {
@@ -92,8 +92,9 @@ struct RoundVerdict {
 /// \p scenario's start positions. With \p contingency false only the stances at rest are
 /// checked (tethers within their stop, anchors holding in equilibrium), not the slip of the
 /// hopping robots.
-[[nodiscard]] RoundVerdict checkGaitRound(const Scenario& scenario, double mass, double rise,
-                                          int hop_at_once, const GaitSearchOptions& options,
+[[nodiscard]] RoundVerdict checkGaitRound(const planner::Scenario& scenario, double mass,
+                                          double rise, int hop_at_once,
+                                          const GaitSearchOptions& options,
                                           bool contingency = true);
 
 /// The longest rise of a gait and what stops it.
@@ -110,7 +111,7 @@ struct RiseBound {
 
 /// The rise bound of \p hop_at_once robots at a time (see the file comment), robots of
 /// \p mass [kg].
-[[nodiscard]] RiseBound riseBound(const Scenario& scenario, double mass, int hop_at_once,
+[[nodiscard]] RiseBound riseBound(const planner::Scenario& scenario, double mass, int hop_at_once,
                                   const GaitSearchOptions& options);
 
 /// The best gait for one hop_at_once.
@@ -141,7 +142,7 @@ struct GaitOptimum {
 /// InputError as fixedGaitBudget for a bad baseline or propellant, and for bad options
 /// ("wall_spines", "rise_min_m", "rise_step_m", "rise_tol_m", "max_evaluations",
 /// "hop_at_once_max").
-[[nodiscard]] GaitOptimum optimiseGait(const Scenario& scenario, double propellant,
+[[nodiscard]] GaitOptimum optimiseGait(const planner::Scenario& scenario, double propellant,
                                        const GaitOptions& baseline = {},
                                        const GaitSearchOptions& options = {});
 
@@ -151,4 +152,4 @@ struct GaitOptimum {
 [[nodiscard]] double burnCoastPropellantPerMetre(double mass, double thrust, double isp, double g,
                                                  double rise);
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/trade_study.hpp"
+#include "cliffhop/analysis/trade_study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,12 +9,12 @@
 #include <numeric>
 #include <set>
 
+#include "cliffhop/analysis/montecarlo.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 const std::vector<int> kPaperRobots = {2, 3, 4, 5, 6, 7, 8};
@@ -186,7 +186,7 @@ TEST(TradeStudyNormalise, AFlatCharacteristicScoresOneEverywhere) {
 // ---- The formula study -----------------------------------------------------------------------
 
 TEST(TradeStudyFormula, RawValuesAreThePapersNumbers) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const FormulaStudy st = runFormulaStudy(s, TradeStudyOptions{}, kPaperRobots, 1);
   const FormulaRow& four = rowOf(st, 4);
   // Sec. V: 4 robots, 1 kg each, one at a time: 254 m in 1200 s (200 hops of 1.5 s each).
@@ -213,7 +213,7 @@ TEST(TradeStudyFormula, HandComputedFitnessMinMaxLinearCoverage) {
   TradeStudyOptions o;
   o.spines = SpineCountSource::kFormula;
   o.overlaps = OverlapModel::kNone;
-  const FormulaStudy st = runFormulaStudy(defaultScenario(), o, kPaperRobots, 1);
+  const FormulaStudy st = runFormulaStudy(planner::defaultScenario(), o, kPaperRobots, 1);
   for (int robots = 2; robots <= 8; ++robots) {
     const double sp = (2.0 - robots / (robots - 1.0)) / (2.0 - 8.0 / 7.0);
     const double t = (8.0 - robots) / 6.0;
@@ -235,7 +235,7 @@ TEST(TradeStudyFormula, HandComputedFitnessMinMaxLinearCoverage) {
 }
 
 TEST(TradeStudyFormula, WhichChoicesGiveThePapersOptima) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   // The notes' reading: min-max, area linear in N, the 2-robot system in the ranges of the
   // characteristics it has: N = 5 and N = 4.
   TradeStudyOptions notes;
@@ -272,7 +272,7 @@ TEST(TradeStudyFormula, WhichChoicesGiveThePapersOptima) {
 }
 
 TEST(TradeStudyFormula, MonotoneWhereThePhysicsSaysSoAndNormalisedInRange) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   for (auto how :
        {Normalisation::kMinMax, Normalisation::kDivideByMax, Normalisation::kRatioToBest}) {
     for (int n = 1; n <= 3; ++n) {
@@ -309,7 +309,7 @@ TEST(TradeStudyFormula, MonotoneWhereThePhysicsSaysSoAndNormalisedInRange) {
 TEST(TradeStudyFormula, MonteCarloSpinesAreFigures12And13PlusOne) {
   // The paper's critical counts (largest S with P(fall) >= 0.5): 14 for 2 robots and 8 for 6
   // when one fails; 11 for 6 and 22 for 3 when two fail. The spines needed are one more.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   TradeStudyOptions o;
   const std::vector<int> robots = {2, 3, 6};
   const auto one = monteCarloSpinesNeeded(s, o, robots, 1);
@@ -335,7 +335,7 @@ TEST(TradeStudyFormula, MonteCarloSpinesAreFigures12And13PlusOne) {
 }
 
 TEST(TradeStudyFormula, SensitivityRowsChangeOneChoiceEach) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const std::vector<int> hop = {1, 2};
   const auto rows = formulaSensitivity(s, TradeStudyOptions{}, kPaperRobots, hop);
   ASSERT_FALSE(rows.empty());
@@ -479,7 +479,7 @@ TEST(TradeStudyMeasured, TheLossProbabilityCombinesMissesAndFalls) {
 }
 
 TEST(TradeStudyMeasured, TheBudgetClimbIsTheBudgetPerRound) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   TradeStudyOptions o;
   o.climb = ClimbSource::kBudget;
   const std::vector<int> robots = {2, 4, 7};
@@ -499,7 +499,7 @@ TEST(TradeStudyMeasured, TheBudgetClimbIsTheBudgetPerRound) {
 }
 
 TEST(TradeStudyMeasured, ThePlannedClimbAgreesWithTheClosedFormAndTheTethersScale) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   TradeStudyOptions o;
   o.plan_rounds = 1;
   const std::vector<int> robots = {2, 3, 8};
@@ -521,7 +521,7 @@ TEST(TradeStudyMeasured, ThePlannedClimbAgreesWithTheClosedFormAndTheTethersScal
   EXPECT_FALSE(raw[0].feasible);
   EXPECT_NE(raw[0].reason.find("start stance"), std::string::npos) << raw[0].reason;
   // Scaled: by the longest tether, hub at the centroid: sqrt(2.25^2 + 0.75^2) / sqrt(2 x 0.75^2).
-  const Scenario s8 = scenarioForRobots(s, 8, TetherScaling::kScaled);
+  const planner::Scenario s8 = scenarioForRobots(s, 8, TetherScaling::kScaled);
   const double f = std::hypot(2.25, 0.75) / std::hypot(0.75, 0.75);
   EXPECT_NEAR(s8.tethers.rest_length, 1.75 * f, 1e-12);
   EXPECT_NEAR(s8.tethers.max_length, 3.0 * f, 1e-12);
@@ -531,7 +531,7 @@ TEST(TradeStudyMeasured, ThePlannedClimbAgreesWithTheClosedFormAndTheTethersScal
 }
 
 TEST(TradeStudyMeasured, TheFallTableIsTheMonteCarloAndFallsWithSpines) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   TradeStudyOptions o;
   o.trials = 4000;
   const std::vector<int> robots = {2, 6};
@@ -557,7 +557,7 @@ TEST(TradeStudyMeasured, TheFallTableIsTheMonteCarloAndFallsWithSpines) {
 TEST(TradeStudyMeasured, FewSpinesFavourLargerFormationsAndManyTheSmallest) {
   // The budget's climbs (no planning): at 30 spines no formation falls, so the smallest wins;
   // at 12, just above the critical counts of Figs. 12-13 for 4-6 robots, the small ones are lost.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   TradeStudyOptions o;
   o.climb = ClimbSource::kBudget;
   o.trials = 4000;
@@ -579,4 +579,4 @@ TEST(TradeStudyMeasured, FewSpinesFavourLargerFormationsAndManyTheSmallest) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/budget.hpp"
+#include "cliffhop/analysis/budget.hpp"
 
 #include <cmath>
 
@@ -6,9 +6,10 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/burn_coast.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
-ClimbBudget fixedGaitBudget(const Scenario& s, double propellant, const GaitOptions& gait) {
+ClimbBudget fixedGaitBudget(const planner::Scenario& s, double propellant,
+                            const GaitOptions& gait) {
   const int n = s.formation.robots;
   if (!(gait.hop_rise > 0.0) || !std::isfinite(gait.hop_rise)) {
     throw InputError("must be > 0 m, got " + formatNumber(gait.hop_rise), "hop_rise_m");
@@ -77,4 +78,4 @@ ClimbBudget fixedGaitBudget(const Scenario& s, double propellant, const GaitOpti
   return b;
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/tether_load_model.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +9,7 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/formation_params.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 namespace {
 
@@ -28,7 +28,7 @@ const char* toString(GripDirections g) noexcept {
   return "?";
 }
 
-TetherLoadModel::TetherLoadModel(Kind kind, const Scenario& scenario,
+TetherLoadModel::TetherLoadModel(Kind kind, const planner::Scenario& scenario,
                                  const TetherLoadOptions& options)
     : kind_(kind),
       mass_(scenario.robot.mass),
@@ -111,7 +111,8 @@ std::vector<double> TetherLoadModel::anchorLoads(int robots, FailingSet failing)
   return loads;
 }
 
-std::unique_ptr<LoadModel> makeTetherLoadModel(std::string_view name, const Scenario& scenario,
+std::unique_ptr<LoadModel> makeTetherLoadModel(std::string_view name,
+                                               const planner::Scenario& scenario,
                                                const TetherLoadOptions& options) {
   if (name == "tethered") {
     return std::make_unique<TetherLoadModel>(TetherLoadModel::Kind::kStatic, scenario, options);
@@ -122,4 +123,4 @@ std::unique_ptr<LoadModel> makeTetherLoadModel(std::string_view name, const Scen
   throw InputError("must be tethered or dynamic, got '" + std::string(name) + "'", "model");
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/montecarlo.hpp"
+#include "cliffhop/analysis/montecarlo.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/random.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 using ::testing::HasSubstr;
@@ -132,7 +132,7 @@ TEST(MonteCarlo, UniformOnAnyInterval) {
 // 11 (N=6, k=2), 22 (N=3, k=2). "Stable": at the critical count P(fail) is above 0.5 and one
 // spine more it is below, both with the 95 % interval clear of 0.5.
 TEST(MonteCarlo, PaperCriticalSpineCounts) {
-  const Scenario mars = defaultScenario();
+  const planner::Scenario mars = planner::defaultScenario();
   MonteCarloOptions o = monteCarloOptionsFor(mars);
   o.robots = {2, 3, 6};
   o.failing = {1, 2};
@@ -336,7 +336,8 @@ TEST(MonteCarlo, ProgressRisesToOne) {
   std::vector<double> seen;
   MonteCarloOptions o = row(6, 1, {1, 20, 40}, 200000);
   o.threads = 1;
-  (void)runMonteCarlo(o, SharedLoadModel(3.0, 3.71), [&](double f) { seen.push_back(f); });
+  (void)runMonteCarlo(o, SharedLoadModel(3.0, 3.71),
+                      [&](double f, const std::string&) { seen.push_back(f); });
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.back(), 1.0);
   for (std::size_t i = 0; i < seen.size(); ++i) {
@@ -387,7 +388,7 @@ TEST(MonteCarlo, BadOptionsNameTheOptionAndValue) {
 }
 
 TEST(LoadModels, KnownNames) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   EXPECT_EQ(knownLoadModelNames().size(), 3u);
   const auto shared = makeLoadModel("shared", s);
   EXPECT_EQ(shared->name(), "shared");
@@ -424,9 +425,9 @@ TEST(CriticalSpines, FromRows) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 // The reproducibility contract of montecarlo.hpp, re-derived with the scalar reference
@@ -467,4 +468,4 @@ TEST(MonteCarlo, CountsFollowTheDocumentedLayout) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

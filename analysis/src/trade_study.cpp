@@ -1,4 +1,4 @@
-#include "cliffhop/planner/trade_study.hpp"
+#include "cliffhop/analysis/trade_study.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,19 +11,19 @@
 #include <set>
 #include <sstream>
 
+#include "cliffhop/analysis/montecarlo.hpp"
+#include "cliffhop/analysis/tether_load_model.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/tether_params.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/planner/field_io.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
-#include "cliffhop/planner/tether_load_model.hpp"
-#include "field_io.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -139,15 +139,15 @@ void checkHopAtOnce(int n) {
 std::string loadModelName(TradeLoadModel m) { return choiceName(kTradeLoadModelNames, m); }
 
 /// The load model of \p m for a formation of \p robots robots.
-std::unique_ptr<LoadModel> loadModelFor(const Scenario& scenario, TradeLoadModel m, int robots,
-                                        TetherScaling scaling) {
+std::unique_ptr<LoadModel> loadModelFor(const planner::Scenario& scenario, TradeLoadModel m,
+                                        int robots, TetherScaling scaling) {
   if (m == TradeLoadModel::kShared) {
     return std::make_unique<SharedLoadModel>(scenario.robot.mass, scenario.body.surface_gravity);
   }
   return makeTetherLoadModel(loadModelName(m), scenarioForRobots(scenario, robots, scaling));
 }
 
-MonteCarloOptions mcOptions(const Scenario& scenario, const TradeStudyOptions& o) {
+MonteCarloOptions mcOptions(const planner::Scenario& scenario, const TradeStudyOptions& o) {
   MonteCarloOptions mc = monteCarloOptionsFor(scenario);
   mc.trials = o.trials;
   mc.seed = o.seed;
@@ -188,7 +188,7 @@ void applyTradeStudySettings(TradeStudyOptions& options,
   YAML::Node map(YAML::NodeType::Map);
   for (const auto& [key, value] : settings) map[key] = value;
   TradeStudyOptions o = options;
-  detail::YamlReader reader(map, "", source);
+  planner::detail::YamlReader reader(map, "", source);
   TradeStudyOptions::describe(o, reader);
   reader.rejectUnknownKeys();
   o.validate();
@@ -211,10 +211,10 @@ TradeStudyOptions loadTradeStudyOptions(const std::string& path, const TradeStud
   if (root.IsNull()) return o;
   if (!root.IsMap()) {
     throw InputError("must be a mapping of trade-study keys (normalisation, overlaps, ...), got " +
-                         detail::describeNode(root),
-                     "", path, detail::lineOf(root));
+                         planner::detail::describeNode(root),
+                     "", path, planner::detail::lineOf(root));
   }
-  detail::YamlReader reader(root, "", path);
+  planner::detail::YamlReader reader(root, "", path);
   TradeStudyOptions::describe(o, reader);
   reader.rejectUnknownKeys();
   try {
@@ -222,7 +222,7 @@ TradeStudyOptions loadTradeStudyOptions(const std::string& path, const TradeStud
   } catch (const InputError& e) {
     int line = 0;
     for (auto it = root.begin(); it != root.end(); ++it) {
-      if (it->first.Scalar() == e.key()) line = detail::lineOf(it->first);
+      if (it->first.Scalar() == e.key()) line = planner::detail::lineOf(it->first);
     }
     throw e.locatedIn(path, line);
   }
@@ -238,7 +238,7 @@ std::vector<TradeOptionRow> tradeStudyOptionTable(const TradeStudyOptions& o) {
 
 nlohmann::ordered_json toJson(const TradeStudyOptions& o) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  detail::JsonWriter w(j);
+  planner::detail::JsonWriter w(j);
   TradeStudyOptions::describe(o, w);
   return j;
 }
@@ -316,7 +316,7 @@ std::vector<double> normalise(std::span<const std::optional<double>> values, Sen
 
 // ---- The formula fitness ---------------------------------------------------------------------
 
-std::vector<std::optional<int>> monteCarloSpinesNeeded(const Scenario& scenario,
+std::vector<std::optional<int>> monteCarloSpinesNeeded(const planner::Scenario& scenario,
                                                        const TradeStudyOptions& options,
                                                        std::span<const int> robots,
                                                        int hop_at_once) {
@@ -372,7 +372,7 @@ std::vector<std::optional<int>> monteCarloSpinesNeeded(const Scenario& scenario,
   return out;
 }
 
-FormulaStudy runFormulaStudy(const Scenario& scenario, const TradeStudyOptions& o,
+FormulaStudy runFormulaStudy(const planner::Scenario& scenario, const TradeStudyOptions& o,
                              std::span<const int> robots, int hop_at_once,
                              const std::vector<std::optional<int>>* mc_spines) {
   checkRobots(robots);
@@ -392,7 +392,7 @@ FormulaStudy runFormulaStudy(const Scenario& scenario, const TradeStudyOptions& 
   gait.hop_rise = o.hop_rise;
   gait.hop_at_once = hop_at_once;
   gait.accounting = o.accounting;
-  Scenario reference = scenario;
+  planner::Scenario reference = scenario;
   reference.formation.robots = hop_at_once + 1;
   const ClimbBudget ref = fixedGaitBudget(reference, scenario.robot.propellant, gait);
   const double group_time = ref.feasible ? ref.time / ceilDiv(hop_at_once + 1, hop_at_once) : 0.0;
@@ -434,7 +434,7 @@ FormulaStudy runFormulaStudy(const Scenario& scenario, const TradeStudyOptions& 
     }
     if (row.feasible) {
       // The budget of this N itself (equal to the reference's groups x group time).
-      Scenario sn = scenario;
+      planner::Scenario sn = scenario;
       sn.formation.robots = n_robots;
       const ClimbBudget b = fixedGaitBudget(sn, scenario.robot.propellant, gait);
       row.raw.distance = b.climb;
@@ -484,7 +484,7 @@ namespace {
 /// Monte Carlo spine counts for every N in 2–8 and every n asked for, computed once.
 class SpineCache {
  public:
-  SpineCache(const Scenario& s, const TradeStudyOptions& o) : s_(s), o_(o) {}
+  SpineCache(const planner::Scenario& s, const TradeStudyOptions& o) : s_(s), o_(o) {}
   std::vector<std::optional<int>> get(std::span<const int> robots, int n) {
     auto it = by_n_.find(n);
     if (it == by_n_.end()) {
@@ -497,13 +497,13 @@ class SpineCache {
   }
 
  private:
-  const Scenario& s_;
+  const planner::Scenario& s_;
   TradeStudyOptions o_;
   std::map<int, std::vector<std::optional<int>>> by_n_;
 };
 
-FormulaStudy studyWith(const Scenario& s, const TradeStudyOptions& o, std::span<const int> robots,
-                       int n, SpineCache& cache) {
+FormulaStudy studyWith(const planner::Scenario& s, const TradeStudyOptions& o,
+                       std::span<const int> robots, int n, SpineCache& cache) {
   if (o.spines == SpineCountSource::kMonteCarlo) {
     const auto mc = cache.get(robots, n);
     return runFormulaStudy(s, o, robots, n, &mc);
@@ -538,7 +538,7 @@ std::vector<double> withOwn(std::vector<double> candidates, double own) {
 
 }  // namespace
 
-std::vector<SensitivityRow> formulaSensitivity(const Scenario& scenario,
+std::vector<SensitivityRow> formulaSensitivity(const planner::Scenario& scenario,
                                                const TradeStudyOptions& options,
                                                std::span<const int> robots,
                                                std::span<const int> hop_at_once) {
@@ -594,7 +594,7 @@ std::vector<SensitivityRow> formulaSensitivity(const Scenario& scenario,
   return rows;
 }
 
-PaperCheck paperCheck(const Scenario& scenario, const TradeStudyOptions& options) {
+PaperCheck paperCheck(const planner::Scenario& scenario, const TradeStudyOptions& options) {
   options.validate();
   PaperCheck out;
   const std::vector<int> robots = rangeOf(2, 8);
@@ -627,12 +627,13 @@ PaperCheck paperCheck(const Scenario& scenario, const TradeStudyOptions& options
 
 // ---- The measured fitness --------------------------------------------------------------------
 
-Scenario scenarioForRobots(const Scenario& scenario, int robots, TetherScaling scaling) {
+planner::Scenario scenarioForRobots(const planner::Scenario& scenario, int robots,
+                                    TetherScaling scaling) {
   if (robots == scenario.formation.robots) return scenario;
   if (robots < 2 || robots > 8) {
     throw InputError("must be in 2-8, got " + std::to_string(robots), "robots");
   }
-  Scenario s = scenario;
+  planner::Scenario s = scenario;
   s.formation.robots = robots;
   s.formation.positions = dynamics::FormationParams::defaultPositions(robots);
   try {
@@ -660,22 +661,15 @@ constexpr double kWallSpacing = 0.01;  // as cliffhop plan's flat wall for the f
 
 /// The flat wall of the planned climb: the formation's extent plus a margin, up to \p rise
 /// above its top robot.
-FlatWallSites wallFor(const Scenario& s, int wall_spines, double rise) {
-  double x_min = 0.0, x_max = 0.0, z_min = 0.0, z_max = 0.0;
-  for (const auto& p : s.formation.positions) {
-    x_min = std::min(x_min, p.x());
-    x_max = std::max(x_max, p.x());
-    z_min = std::min(z_min, p.z());
-    z_max = std::max(z_max, p.z());
-  }
-  return FlatWallSites(x_min - 1.0, x_max + 1.0, z_min - 0.5, z_max + rise + 1.0, kWallSpacing,
-                       dynamics::GripCapacity::isotropic(wall_spines * s.microspines.capacity_mean,
-                                                         s.microspines.pull_off_fraction));
+planner::FlatWallSites wallFor(const planner::Scenario& s, int wall_spines, double rise) {
+  double z_max = 0.0;
+  for (const auto& p : s.formation.positions) z_max = std::max(z_max, p.z());
+  return planner::flatWallFor(s, wall_spines, z_max + rise + 1.0, kWallSpacing);
 }
 
 }  // namespace
 
-bool gaitStancesHold(const Scenario& sn, int wall_spines, int hop_at_once, double hop_rise,
+bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_once, double hop_rise,
                      std::string& why) {
   const int n = sn.formation.robots;
   checkHopAtOnce(hop_at_once);
@@ -683,12 +677,12 @@ bool gaitStancesHold(const Scenario& sn, int wall_spines, int hop_at_once, doubl
     why = "no robot stays anchored";
     return false;
   }
-  const FlatWallSites sites = wallFor(sn, wall_spines, hop_rise);
-  const FixedGaitOptions defaults;
-  std::vector<std::uint32_t> stance = startStance(sn, sites, defaults.site_radius, why);
+  const planner::FlatWallSites sites = wallFor(sn, wall_spines, hop_rise);
+  const planner::FixedGaitOptions defaults;
+  std::vector<std::uint32_t> stance = planner::startStance(sn, sites, defaults.site_radius, why);
   if (stance.empty()) return false;
-  const StanceChecker checker(sn, sites, defaults.stance);
-  const StanceVerdict first = checker.check(stance, sn.robot.mass, 0);
+  const planner::StanceChecker checker(sn, sites, defaults.stance);
+  const planner::StanceVerdict first = checker.check(stance, sn.robot.mass, 0);
   if (!first.valid) {
     why = "the start stance is not valid: " + first.reason;
     return false;
@@ -697,7 +691,7 @@ bool gaitStancesHold(const Scenario& sn, int wall_spines, int hop_at_once, doubl
     const int g1 = std::min(n, g0 + hop_at_once);
     dynamics::RobotMask hopping = 0;
     for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
-    const StanceVerdict before = checker.check(stance, sn.robot.mass, hopping);
+    const planner::StanceVerdict before = checker.check(stance, sn.robot.mass, hopping);
     if (!before.valid) {
       why = "before the hop of robot" + std::string(g1 - g0 == 1 ? " " : "s ") +
             std::to_string(g0 + 1) + (g1 - g0 == 1 ? "" : "-" + std::to_string(g1)) + ": " +
@@ -715,7 +709,7 @@ bool gaitStancesHold(const Scenario& sn, int wall_spines, int hop_at_once, doubl
       }
       stance[ks] = *to;
     }
-    const StanceVerdict after = checker.check(stance, sn.robot.mass, 0);
+    const planner::StanceVerdict after = checker.check(stance, sn.robot.mass, 0);
     if (!after.valid) {
       why = "the stance after the hop is not valid: " + after.reason;
       return false;
@@ -724,9 +718,9 @@ bool gaitStancesHold(const Scenario& sn, int wall_spines, int hop_at_once, doubl
   return true;
 }
 
-std::vector<ClimbMeasurement> measureClimbs(const Scenario& scenario, const TradeStudyOptions& o,
-                                            std::span<const int> robots, int hop_at_once,
-                                            const TradeProgress& progress) {
+std::vector<ClimbMeasurement> measureClimbs(const planner::Scenario& scenario,
+                                            const TradeStudyOptions& o, std::span<const int> robots,
+                                            int hop_at_once, const ProgressFn& progress) {
   checkRobots(robots);
   checkHopAtOnce(hop_at_once);
   o.validate();
@@ -741,7 +735,7 @@ std::vector<ClimbMeasurement> measureClimbs(const Scenario& scenario, const Trad
       m.reason = "with " + std::to_string(hop_at_once) + " hopping no robot of " +
                  std::to_string(n_robots) + " stays anchored";
     } else {
-      std::optional<Scenario> sn;
+      std::optional<planner::Scenario> sn;
       try {
         sn = scenarioForRobots(scenario, n_robots, o.tethers);
       } catch (const InputError& e) {
@@ -762,12 +756,12 @@ std::vector<ClimbMeasurement> measureClimbs(const Scenario& scenario, const Trad
         }
       } else if (sn) {
         const double goal = o.plan_rounds * o.hop_rise - 0.5 * kWallSpacing;
-        const FlatWallSites sites = wallFor(*sn, o.engaged_spines, goal);
-        FixedGaitOptions gait;
+        const planner::FlatWallSites sites = wallFor(*sn, o.engaged_spines, goal);
+        planner::FixedGaitOptions gait;
         gait.hop_rise = o.hop_rise;
         gait.hop_at_once = hop_at_once;
-        const PlanResult r = planFixedGait(*sn, sites, goal, gait);
-        if (!r.solved) {
+        const planner::PlanResult r = planner::planFixedGait(*sn, sites, goal, gait);
+        if (!r.solved()) {
           m.reason = r.reason;
         } else {
           // The planner stops as soon as the lowest robot reaches the goal, which can be
@@ -792,7 +786,11 @@ std::vector<ClimbMeasurement> measureClimbs(const Scenario& scenario, const Trad
     }
     m.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.push_back(std::move(m));
-    if (progress) progress(++done, static_cast<int>(robots.size()));
+    if (progress) {
+      ++done;
+      progress(static_cast<double>(done) / static_cast<double>(robots.size()),
+               std::to_string(done) + " of " + std::to_string(robots.size()) + " formations");
+    }
   }
   return out;
 }
@@ -809,7 +807,7 @@ double FallTable::at(int n_robots, int failing, int n_spines) const {
            static_cast<std::size_t>(failing - 1)];
 }
 
-FallTable fallTable(const Scenario& scenario, const TradeStudyOptions& options,
+FallTable fallTable(const planner::Scenario& scenario, const TradeStudyOptions& options,
                     TradeLoadModel model, std::span<const int> robots, std::span<const int> spines,
                     int max_failing) {
   checkRobots(robots);
@@ -930,8 +928,9 @@ MeasuredStudy scoreMeasured(const TradeStudyOptions& o, std::span<const ClimbMea
 }
 
 std::vector<SensitivityRow> measuredSensitivity(
-    const Scenario& scenario, const TradeStudyOptions& options, std::span<const int> robots,
-    std::span<const int> hop_at_once, std::span<const std::vector<ClimbMeasurement>> climbs_per_n) {
+    const planner::Scenario& scenario, const TradeStudyOptions& options,
+    std::span<const int> robots, std::span<const int> hop_at_once,
+    std::span<const std::vector<ClimbMeasurement>> climbs_per_n) {
   checkRobots(robots);
   options.validate();
   if (climbs_per_n.size() != hop_at_once.size()) {
@@ -960,7 +959,7 @@ std::vector<SensitivityRow> measuredSensitivity(
         for (auto& c : all[j]) {
           if (!c.feasible) continue;
           std::string why;
-          const Scenario sn = scenarioForRobots(scenario, c.robots, options.tethers);
+          const planner::Scenario sn = scenarioForRobots(scenario, c.robots, options.tethers);
           if (!gaitStancesHold(sn, wall_spines, hop_at_once[j], options.hop_rise, why)) {
             c.feasible = false;
             c.reason = "with " + std::to_string(wall_spines) + " spines the gait fails: " + why;
@@ -1025,4 +1024,4 @@ std::vector<SensitivityRow> measuredSensitivity(
   return rows;
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

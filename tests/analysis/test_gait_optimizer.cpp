@@ -1,4 +1,4 @@
-#include "cliffhop/planner/gait_optimizer.hpp"
+#include "cliffhop/analysis/gait_optimizer.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "cliffhop/dynamics/burn_coast.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 using ::testing::AnyOf;
@@ -61,7 +61,7 @@ TEST(GaitPhysics, TheClimbLastsAsLongAsThePropellantWhateverTheHop) {
   // A burn-coast hop flies t_b + v_b / g = (Isp g0 / g) ln(m_before / m_after): the flight
   // times of a robot's hops telescope to (Isp g0 / g) ln(m0 / m_final), whatever the rise and
   // the throttle; each group of hoppers takes its turn.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const double c = kIsp * kStandardGravity;
   for (double rise : {0.4, 1.27, 2.5}) {
     for (double throttle : {0.8, 1.0}) {
@@ -82,7 +82,7 @@ TEST(GaitPhysics, TheClimbLastsAsLongAsThePropellantWhateverTheHop) {
 
 TEST(GaitBudget, FractionalHopsAreContinuousWhereTheWholeHopsJump) {
   // Find a rise where one more millimetre loses a whole hop; the continuous count does not jump.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   GaitOptions g = massAware(GaitOptions{});
   double a = 1.27, b = 1.40;
   g.hop_rise = a;
@@ -102,11 +102,12 @@ TEST(GaitBudget, FractionalHopsAreContinuousWhereTheWholeHopsJump) {
 }
 
 TEST(GaitOptimizer, ThePapersGaitIsValidAndTheOptimumClimbsFarther) {
-  const GaitOptimum r = optimiseGait(defaultScenario(), 1.0);
+  const GaitOptimum r = optimiseGait(planner::defaultScenario(), 1.0);
   ASSERT_TRUE(r.feasible) << r.reason;
   EXPECT_TRUE(r.baseline_round.valid) << r.baseline_round.reason;
   EXPECT_NEAR(r.baseline.climb,
-              fixedGaitBudget(defaultScenario(), 1.0, massAware(GaitOptions{})).climb, 1e-12);
+              fixedGaitBudget(planner::defaultScenario(), 1.0, massAware(GaitOptions{})).climb,
+              1e-12);
   EXPECT_GE(r.best.budget.climb, r.baseline.climb);
   EXPECT_GT(r.gain_fraction, 0.2);  // the longest valid hop is well beyond 1.27 m
   EXPECT_NEAR(r.gain, r.best.budget.climb - r.baseline.climb, 1e-9);
@@ -129,7 +130,7 @@ TEST(GaitOptimizer, ThePapersGaitIsValidAndTheOptimumClimbsFarther) {
 }
 
 TEST(GaitOptimizer, NoPointOfABruteForceScanClimbsHigher) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const GaitOptimum r = optimiseGait(s, 1.0);
   ASSERT_TRUE(r.feasible);
   const double lift = 3.0 * kG / kT;
@@ -160,7 +161,7 @@ TEST(GaitOptimizer, NoPointOfABruteForceScanClimbsHigher) {
 }
 
 TEST(GaitOptimizer, TheRiseBoundIsWhereTheStancesFail) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const GaitSearchOptions o;
   for (int k = 1; k <= 3; ++k) {
     const RiseBound b = riseBound(s, 3.0, k, o);
@@ -184,18 +185,19 @@ TEST(GaitOptimizer, TheRiseBoundIsWhereTheStancesFail) {
 TEST(GaitOptimizer, TheFixedGaitPlannerAgreesOnTheBound) {
   // The planner of the paper's gait (its own stance sequence on a 1 cm grid of sites, every hop
   // solved by Ipopt) climbs at a centimetre below the bound and is stopped a centimetre beyond.
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const RiseBound b = riseBound(s, 3.0, 1, GaitSearchOptions{});
-  const FlatWallSites sites(-0.2, 1.7, -0.2, 9.0, 0.01,
-                            dynamics::GripCapacity::isotropic(30.0 * s.microspines.capacity_mean,
-                                                              s.microspines.pull_off_fraction));
-  FixedGaitOptions o;
+  const planner::FlatWallSites sites(
+      -0.2, 1.7, -0.2, 9.0, 0.01,
+      dynamics::GripCapacity::isotropic(30.0 * s.microspines.capacity_mean,
+                                        s.microspines.pull_off_fraction));
+  planner::FixedGaitOptions o;
   o.hop_rise = std::floor(b.rise_max * 100.0) / 100.0 - 0.01;
-  const PlanResult ok = planFixedGait(s, sites, 2.0 * o.hop_rise, o);
-  EXPECT_TRUE(ok.solved) << ok.reason;
+  const planner::PlanResult ok = planner::planFixedGait(s, sites, 2.0 * o.hop_rise, o);
+  EXPECT_TRUE(ok.solved()) << ok.reason;
   o.hop_rise = std::ceil(b.rise_max * 100.0) / 100.0 + 0.01;
-  const PlanResult stuck = planFixedGait(s, sites, 2.0 * o.hop_rise, o);
-  EXPECT_FALSE(stuck.solved);
+  const planner::PlanResult stuck = planner::planFixedGait(s, sites, 2.0 * o.hop_rise, o);
+  EXPECT_FALSE(stuck.solved());
   // A centimetre beyond, the slip and the taut tethers' pull at rest both fail (riseBound
   // reports whichever fails at the bound itself; the planner meets the one its order checks
   // first).
@@ -204,7 +206,7 @@ TEST(GaitOptimizer, TheFixedGaitPlannerAgreesOnTheBound) {
 }
 
 TEST(GaitOptimizer, WeakerGripsOrAStifferMarginShortenTheHops) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const GaitOptimum base = optimiseGait(s, 1.0);
   GaitSearchOptions weak;
   weak.wall_spines = 20.0;  // 30 N: one anchor can no longer hold the other three
@@ -239,7 +241,7 @@ TEST(GaitOptimizer, ASingleValidRiseLeavesNLoptOnlyTheThrottle) {
   o.hop_at_once_max = 1;
   GaitOptions given;
   given.throttle = 0.8;
-  const GaitOptimum r = optimiseGait(defaultScenario(), 1.0, given, o);
+  const GaitOptimum r = optimiseGait(planner::defaultScenario(), 1.0, given, o);
   ASSERT_TRUE(r.feasible) << r.reason;
   ASSERT_EQ(r.per_gait.size(), 1u);
   EXPECT_DOUBLE_EQ(r.best.bound.rise_max, 2.25);
@@ -250,7 +252,7 @@ TEST(GaitOptimizer, ASingleValidRiseLeavesNLoptOnlyTheThrottle) {
 }
 
 TEST(GaitOptimizer, NeverWorseThanAValidGivenGait) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   for (double propellant : {0.05, 0.3, 1.0}) {
     for (int k : {1, 2}) {
       GaitOptions given;
@@ -266,7 +268,7 @@ TEST(GaitOptimizer, NeverWorseThanAValidGivenGait) {
 }
 
 TEST(GaitOptimizer, SaysWhyNoGaitClimbs) {
-  Scenario s = defaultScenario();
+  planner::Scenario s = planner::defaultScenario();
   s.robot.thruster.thrust_max = 10.0;  // less than the 11.1 N weight
   const GaitOptimum weak = optimiseGait(s, 1.0);
   EXPECT_FALSE(weak.feasible);
@@ -275,14 +277,14 @@ TEST(GaitOptimizer, SaysWhyNoGaitClimbs) {
   GaitSearchOptions dyn;
   dyn.dynamic_catch = true;  // 30-spine grips do not hold the snatch of the paper's X
   dyn.rise_step = 0.5;
-  const GaitOptimum r = optimiseGait(defaultScenario(), 1.0, {}, dyn);
+  const GaitOptimum r = optimiseGait(planner::defaultScenario(), 1.0, {}, dyn);
   EXPECT_FALSE(r.feasible);
   EXPECT_THAT(r.reason, HasSubstr("dynamic catch"));
   EXPECT_FALSE(r.baseline_round.valid);
 }
 
 TEST(GaitOptimizer, BadOptionsAreInputErrors) {
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   GaitSearchOptions o;
   o.wall_spines = 0.0;
   EXPECT_THROW((void)optimiseGait(s, 1.0, {}, o), InputError);
@@ -299,4 +301,4 @@ TEST(GaitOptimizer, BadOptionsAreInputErrors) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

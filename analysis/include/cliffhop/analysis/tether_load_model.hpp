@@ -33,13 +33,13 @@
 #include <string_view>
 #include <vector>
 
+#include "cliffhop/analysis/montecarlo.hpp"
 #include "cliffhop/dynamics/tether_catch.hpp"
 #include "cliffhop/dynamics/tether_network.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
-#include "cliffhop/planner/montecarlo.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 /// Which directions along the wall a grip holds its shear in.
 enum class GripDirections {
@@ -69,7 +69,8 @@ class TetherLoadModel final : public LoadModel {
   enum class Kind { kStatic, kDynamic };
 
   /// Throws InputError for a scenario whose robot mass or gravity is not positive.
-  TetherLoadModel(Kind kind, const Scenario& scenario, const TetherLoadOptions& options = {});
+  TetherLoadModel(Kind kind, const planner::Scenario& scenario,
+                  const TetherLoadOptions& options = {});
 
   [[nodiscard]] std::string name() const override {
     return kind_ == Kind::kStatic ? "tethered" : "dynamic";
@@ -101,7 +102,7 @@ class TetherLoadModel final : public LoadModel {
 /// The tether load model called \p name ("tethered" or "dynamic") for \p scenario; InputError
 /// (key "model") for another name.
 [[nodiscard]] std::unique_ptr<LoadModel> makeTetherLoadModel(std::string_view name,
-                                                             const Scenario& scenario,
+                                                             const planner::Scenario& scenario,
                                                              const TetherLoadOptions& options = {});
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

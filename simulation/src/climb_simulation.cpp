@@ -1,4 +1,4 @@
-#include "cliffhop/planner/climb_simulation.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@
 #include "cliffhop/dynamics/thrust_follower.hpp"
 #include "cliffhop/planner/exact_hop.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::simulation {
 
 namespace {
 
@@ -67,7 +67,7 @@ enum class Outcome { kReached, kSettled, kFell };
 
 class Climb {
  public:
-  Climb(const Plan& plan, const SimulationOptions& o)
+  Climb(const planner::Plan& plan, const SimulationOptions& o)
       : plan_(plan),
         o_(o),
         model_(plan.scenario.robot, dynamics::GravityField::of(plan.scenario.body)),
@@ -97,7 +97,7 @@ class Climb {
     min_util_inv_ = std::numeric_limits<double>::infinity();
   }
 
-  ClimbSimulation run();
+  SimulationResult run();
 
  private:
   // What an anchor on site \p site holds: the site's own grip when the options name the
@@ -174,6 +174,15 @@ class Climb {
     }
   }
   void measure(double t, const State& x);
+  // Tell the caller how many of the plan's hops are flown.
+  void reportProgress() const {
+    if (!o_.progress) return;
+    const std::size_t total = plan_.hops.size();
+    o_.progress(
+        total > 0 ? static_cast<double>(out_.hops_simulated) / static_cast<double>(total) : 1.0,
+        std::to_string(out_.hops_simulated) + " of " + std::to_string(total) +
+            " hops, t = " + formatNumber(t_, 5) + " s");
+  }
   void sample(double t, const State& x);
   bool letGo(std::size_t r, double t);
   Outcome advance(double t_end, bool hang);
@@ -226,7 +235,7 @@ class Climb {
     std::vector<Robot> robots;
     double t, next_sample, min_util_inv, landing_sum;
     std::size_t landings;
-    ClimbSimulation out;  // without its samples
+    SimulationResult out;  // without its samples
     std::size_t samples;
     dynamics::FormationTethers tethers;
     std::string first_let_go;
@@ -264,7 +273,7 @@ class Climb {
   // one lands nearer its site without an anchor letting go; else keep the planned flight.
   bool replan(std::size_t r, const Snapshot& before, bool flew, double& delay);
 
-  const Plan& plan_;
+  const planner::Plan& plan_;
   const SimulationOptions& o_;
   dynamics::RobotModel model_;
   dynamics::TetherNetwork net_;
@@ -283,7 +292,7 @@ class Climb {
   double min_util_inv_{0.0};
   double landing_sum_{0.0};
   std::size_t landings_{0};
-  ClimbSimulation out_;
+  SimulationResult out_;
   std::string first_let_go_;  // the first anchor that let go, and what flew then
 };
 
@@ -582,7 +591,7 @@ bool Climb::fly(const std::vector<std::size_t>& group) {
     for (std::size_t r : group) {
       if (robots_[r].mode == Mode::kFlying && robots_[r].t_end <= t_ + 1e-9) touchdown(r, t_);
     }
-    if (o_.progress) o_.progress(t_, out_.hops_simulated);
+    reportProgress();
   }
 }
 
@@ -591,13 +600,7 @@ bool Climb::fly(const std::vector<std::size_t>& group) {
 std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, double aim,
                                                  std::string& why, double* miss_out) {
   Robot& b = robots_[r];
-  dynamics::HopRequest req;
-  req.robot = plan_.scenario.robot;
-  req.mass = b.s.mass;
-  req.gravity = model_.gravity();
-  req.limits.touchdown_speed_max = plan_.scenario.microspines.touchdown_speed_max;
-  req.start_W = b.s.p_W;
-  req.target_W = b.target;
+  dynamics::HopRequest req = planner::scenarioHop(plan_.scenario, b.s.p_W, b.target, b.s.mass);
   if (o_.sites) {
     req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
     // It starts where it is, which may overlap the rock's model (a touchdown is the end of a
@@ -609,7 +612,7 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
   // planner's exact hops give up, the robot staying where it gripped or flying its plan.
   const bool optional = flight == Flight::kCorrection || flight == Flight::kReplanned;
   const dynamics::HopOptimizerOptions options =
-      optional ? exactHopOptions() : dynamics::HopOptimizerOptions{};
+      optional ? planner::exactHopOptions() : dynamics::HopOptimizerOptions{};
   const Eigen::Vector3d site = b.target;
   std::vector<dynamics::ThrustNode> profile;
   double best = std::numeric_limits<double>::infinity();
@@ -756,7 +759,7 @@ bool Climb::hangAndRecover(double& delay) {
   }
 }
 
-ClimbSimulation Climb::run() {
+SimulationResult Climb::run() {
   const std::size_t n = robots_.size();
   // At rest at the start: the anchors' contact forces.
   moving_.clear();
@@ -776,7 +779,7 @@ ClimbSimulation Climb::run() {
     const double start = plan_.hops[k].start_time;
     std::vector<std::size_t> group;
     while (k < plan_.hops.size() && plan_.hops[k].start_time == start) {
-      const PlannedHop& h = plan_.hops[k];
+      const planner::PlannedHop& h = plan_.hops[k];
       const auto r = static_cast<std::size_t>(h.robot - 1);
       Robot& b = robots_[r];
       b.plan_hop = k + 1;
@@ -785,7 +788,7 @@ ClimbSimulation Climb::run() {
         if (static_cast<std::size_t>(f.robot - 1) == r && f.hop == b.hops) b.fail_next = true;
       }
       std::vector<dynamics::ThrustNode> profile;
-      for (const ThrustPoint& p : h.thrust) profile.push_back({p.t, p.thrust_W});
+      for (const planner::ThrustPoint& p : h.thrust) profile.push_back({p.t, p.thrust_W});
       if (advance(start + delay, false) == Outcome::kFell) {
         ok = false;
         break;
@@ -808,7 +811,7 @@ ClimbSimulation Climb::run() {
       flew = replan(group.front(), *before, flew, delay);
     }
     if (!flew || !hangAndRecover(delay) || !correct(group, delay)) ok = false;
-    if (o_.progress) o_.progress(t_, out_.hops_simulated);
+    reportProgress();
   }
   out_.extra_time = delay;
   if (ok) {
@@ -895,7 +898,7 @@ FailGrip parseFailGrip(const std::string& spec, const std::string& option) {
   return f;
 }
 
-void validateFailGrips(const Plan& plan, const std::vector<FailGrip>& fail,
+void validateFailGrips(const planner::Plan& plan, const std::vector<FailGrip>& fail,
                        const std::string& option) {
   const int n = plan.scenario.formation.robots;
   for (const FailGrip& f : fail) {
@@ -905,7 +908,7 @@ void validateFailGrips(const Plan& plan, const std::vector<FailGrip>& fail,
                        option);
     }
     int hops = 0;
-    for (const PlannedHop& h : plan.hops) hops += h.robot == f.robot ? 1 : 0;
+    for (const planner::PlannedHop& h : plan.hops) hops += h.robot == f.robot ? 1 : 0;
     if (f.hop < 1 || f.hop > hops) {
       throw InputError("hop=" + std::to_string(f.hop) + " does not exist: robot " +
                            std::to_string(f.robot) + " has " + std::to_string(hops) +
@@ -915,7 +918,7 @@ void validateFailGrips(const Plan& plan, const std::vector<FailGrip>& fail,
   }
 }
 
-ClimbSimulation simulateClimb(const Plan& plan, const SimulationOptions& options) {
+SimulationResult simulateClimb(const planner::Plan& plan, const SimulationOptions& options) {
   validateFailGrips(plan, options.fail_grips);
   dynamics::validate(options.integrator);
   if (!(options.wall_drag >= 0.0) || !std::isfinite(options.wall_drag)) {
@@ -938,7 +941,7 @@ ClimbSimulation simulateClimb(const Plan& plan, const SimulationOptions& options
   return climb.run();
 }
 
-std::string samplesCsv(const ClimbSimulation& sim) {
+std::string samplesCsv(const SimulationResult& sim) {
   std::ostringstream out;
   out.precision(9);
   out << "t_s";
@@ -955,4 +958,4 @@ std::string samplesCsv(const ClimbSimulation& sim) {
   return out.str();
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::simulation

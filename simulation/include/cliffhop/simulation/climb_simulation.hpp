@@ -38,12 +38,13 @@
 
 #include <Eigen/Core>
 
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/dynamics/integrator.hpp"
 #include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/site_source.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::simulation {
 
 /// A grip to fail: robot \ref robot slips on its \ref hop -th hop (1-based count of that
 /// robot's hops in the plan).
@@ -54,10 +55,7 @@ struct FailGrip {
 
 /// Parse "robot=R,hop=H" (either order); InputError naming \p option otherwise.
 [[nodiscard]] FailGrip parseFailGrip(const std::string& spec,
-                                     const std::string& option = "--fail-grip");
-
-/// Progress of a long simulation: simulated time [s] and hops done.
-using SimulationProgress = std::function<void(double t, std::size_t hops)>;
+                                     const std::string& option = "fail_grips");
 
 /// Options of a climb simulation.
 struct SimulationOptions {
@@ -78,7 +76,7 @@ struct SimulationOptions {
   /// The sites the plan was made on (a terrain's): each anchor then holds what its site holds
   /// (the plan's start_sites and to_site), instead of the flat wall's grip. Must outlive the
   /// simulation; null for the flat wall.
-  const SiteSource* sites{nullptr};
+  const planner::SiteSource* sites{nullptr};
   /// Fly each hop closed-loop to its planned site (dynamics/landing_guidance.hpp): its profile
   /// is the nominal, corrected by feedback on the robot's state. Open-loop (false), each
   /// profile is flown as planned from wherever the robot gripped, and the misses add up.
@@ -95,7 +93,8 @@ struct SimulationOptions {
   /// hop is flown on its planned profile.
   bool replan_misses{true};
   dynamics::GuidanceOptions guidance{};  ///< gains of the guidance when guided
-  SimulationProgress progress{};
+  /// Told after each hop: the share of the plan's hops flown, and "12 of 40 hops, t = 61.2 s".
+  ProgressFn progress{};
 };
 
 /// One recorded instant (Figs. 10-11).
@@ -119,7 +118,7 @@ struct FailedGripEvent {
 };
 
 /// What the simulation found.
-struct ClimbSimulation {
+struct SimulationResult {
   /// Every hop flown, every robot gripping at the end within SimulationOptions::site_tolerance
   /// of its planned site.
   bool succeeded{false};
@@ -173,17 +172,17 @@ struct ClimbSimulation {
 
 /// Check \p fail against \p plan; InputError naming \p option for a robot or hop that does
 /// not exist.
-void validateFailGrips(const Plan& plan, const std::vector<FailGrip>& fail,
-                       const std::string& option = "--fail-grip");
+void validateFailGrips(const planner::Plan& plan, const std::vector<FailGrip>& fail,
+                       const std::string& option = "fail_grips");
 
 /// Simulate \p plan. A plan made on a terrain is simulated with its sites' grips when
 /// SimulationOptions::sites is given (and default_wall_spines grips otherwise); the relief
 /// itself is not a contact surface of the simulation: robots land at their planned times where
 /// their profiles take them. Throws InputError for bad options.
-[[nodiscard]] ClimbSimulation simulateClimb(const Plan& plan,
-                                            const SimulationOptions& options = {});
+[[nodiscard]] SimulationResult simulateClimb(const planner::Plan& plan,
+                                             const SimulationOptions& options = {});
 
 /// The trajectory as CSV: t_s, then x,y,z of every robot, then of the centre; header row.
-[[nodiscard]] std::string samplesCsv(const ClimbSimulation& sim);
+[[nodiscard]] std::string samplesCsv(const SimulationResult& sim);
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::simulation

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/climb_simulation.hpp"
+#include "cliffhop/simulation/climb_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,46 +9,39 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "gait_scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::simulation {
 namespace {
 
 using ::testing::HasSubstr;
 
-// Tethers long and soft enough for the paper's 1.27 m hops in its 1.5 m square (as
-// test_fixed_gait.cpp).
-Scenario gaitScenario() {
-  Scenario s = defaultScenario();
-  s.tethers.rest_length = 1.5;
-  s.tethers.stiffness = 30.0;
-  s.tethers.max_length = 3.0;
-  return s;
-}
+using test::gaitScenario;
 
 // The fixed gait to 2.5 m on a flat wall of 30 spines a grip (8 hops, 12 s), made once.
-const Plan& shortPlan() {
-  static const Plan plan = [] {
-    const Scenario s = gaitScenario();
+const planner::Plan& shortPlan() {
+  static const planner::Plan plan = [] {
+    const planner::Scenario s = gaitScenario();
     const double spines = 30.0;
-    const FlatWallSites sites(
+    const planner::FlatWallSites sites(
         -0.5, 2.0, -0.2, 6.0, 0.01,
         dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
                                           s.microspines.pull_off_fraction));
-    PlanResult r = planFixedGait(s, sites, 2.5);
-    EXPECT_TRUE(r.solved) << r.reason;
+    planner::PlanResult r = planner::planFixedGait(s, sites, 2.5);
+    EXPECT_TRUE(r.solved()) << r.reason;
     r.plan.wall_spines = spines;
     return r.plan;
   }();
   return plan;
 }
 
-const ClimbSimulation& plainRun() {
-  static const ClimbSimulation sim = simulateClimb(shortPlan());
+const SimulationResult& plainRun() {
+  static const SimulationResult sim = simulateClimb(shortPlan());
   return sim;
 }
 
-const ClimbSimulation& openLoopRun() {
-  static const ClimbSimulation sim = [] {
+const SimulationResult& openLoopRun() {
+  static const SimulationResult sim = [] {
     SimulationOptions o;
     o.guided = false;
     return simulateClimb(shortPlan(), o);
@@ -57,9 +50,9 @@ const ClimbSimulation& openLoopRun() {
 }
 
 TEST(ClimbSimulation, GuidedHopsLandOnTheirSites) {
-  const Plan& plan = shortPlan();
-  const ClimbSimulation& sim = plainRun();
-  const ClimbSimulation& open = openLoopRun();
+  const planner::Plan& plan = shortPlan();
+  const SimulationResult& sim = plainRun();
+  const SimulationResult& open = openLoopRun();
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_EQ(sim.hops_simulated, plan.hops.size());
   ASSERT_EQ(sim.landing_errors.size(), plan.hops.size());
@@ -81,8 +74,8 @@ TEST(ClimbSimulation, GuidedHopsLandOnTheirSites) {
 }
 
 TEST(ClimbSimulation, ThePlanClimbsAsPlanned) {
-  const Plan& plan = shortPlan();
-  const ClimbSimulation& sim = openLoopRun();
+  const planner::Plan& plan = shortPlan();
+  const SimulationResult& sim = openLoopRun();
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_EQ(sim.hops_simulated, plan.hops.size());
   EXPECT_EQ(sim.recovery_hops, 0u);
@@ -119,7 +112,7 @@ TEST(ClimbSimulation, ThePlanClimbsAsPlanned) {
 }
 
 TEST(ClimbSimulation, AnchorsAtRestCarryTheFormationsWeight) {
-  const ClimbSimulation& sim = plainRun();
+  const SimulationResult& sim = plainRun();
   double up = 0.0;
   for (const auto& f : sim.start_contact_forces) up += f.z();
   const double weight = 4 * 3.0 * 3.71;
@@ -130,8 +123,8 @@ TEST(ClimbSimulation, AnchorsAtRestCarryTheFormationsWeight) {
 TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
   SimulationOptions o;
   o.fail_grips = {{1, 2}};
-  const ClimbSimulation sim = simulateClimb(shortPlan(), o);
-  const ClimbSimulation& plain = plainRun();
+  const SimulationResult sim = simulateClimb(shortPlan(), o);
+  const SimulationResult& plain = plainRun();
   ASSERT_TRUE(sim.succeeded) << sim.message;
   ASSERT_EQ(sim.failed_grips.size(), 1u);
   const FailedGripEvent& ev = sim.failed_grips.front();
@@ -161,10 +154,10 @@ TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
 
 // shortPlan with its last hop's thrust turned \p degrees about the wall's normal (y): flown
 // open-loop, the robot goes off to the side of its site.
-Plan withLastHopTurned(double degrees) {
-  Plan plan = shortPlan();
+planner::Plan withLastHopTurned(double degrees) {
+  planner::Plan plan = shortPlan();
   const Eigen::AngleAxisd turn(degrees * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
-  for (ThrustPoint& p : plan.hops.back().thrust) p.thrust_W = turn * p.thrust_W;
+  for (planner::ThrustPoint& p : plan.hops.back().thrust) p.thrust_W = turn * p.thrust_W;
   return plan;
 }
 
@@ -182,12 +175,12 @@ SimulationOptions asPlannedOpenLoop(double sample_interval) {
 TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   // The plan's last hop with its thrust turned 20 degrees about the wall's normal, flown
   // open-loop (no guidance to correct it): the robot lands decimetres to the side of its site.
-  const Plan plan = withLastHopTurned(20.0);
-  const PlannedHop& last = plan.hops.back();
+  const planner::Plan plan = withLastHopTurned(20.0);
+  const planner::PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
   // The hop flies as planned (ARobotWhosePlannedHopWouldMissReSolvesIt re-solves it).
   SimulationOptions o = asPlannedOpenLoop(0.0);
-  const ClimbSimulation left = simulateClimb(plan, o);
+  const SimulationResult left = simulateClimb(plan, o);
   EXPECT_FALSE(left.succeeded);
   EXPECT_THAT(left.message, HasSubstr("robot " + std::to_string(r + 1) + " ends"));
   EXPECT_GT(left.max_site_offset, o.site_tolerance);
@@ -196,7 +189,7 @@ TEST(ClimbSimulation, ARobotThatGripsOffItsSiteHopsBackToIt) {
   // Corrected: it hops back from where it gripped (Ipopt from rest there, aimed by trial
   // flights) and ends within 5 cm of its site; the hop back is counted, in propellant and time.
   o.correct_misses = true;
-  const ClimbSimulation sim = simulateClimb(plan, o);
+  const SimulationResult sim = simulateClimb(plan, o);
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_GE(sim.correction_hops, 1u);
   EXPECT_EQ(sim.corrections_failed, 0u);
@@ -221,16 +214,16 @@ TEST(ClimbSimulation, ARobotWhosePlannedHopWouldMissReSolvesIt) {
   // (ARobotThatGripsOffItsSiteHopsBackToIt). Re-solved before take-off from where the robot
   // grips, it lands within 5 cm of the site: no correction hop, and only the re-solved
   // flight's propellant counted.
-  const Plan plan = withLastHopTurned(20.0);
-  const PlannedHop& last = plan.hops.back();
+  const planner::Plan plan = withLastHopTurned(20.0);
+  const planner::PlannedHop& last = plan.hops.back();
   const auto r = static_cast<std::size_t>(last.robot - 1);
   SimulationOptions o = asPlannedOpenLoop(0.05);
-  const ClimbSimulation planned = simulateClimb(plan, o);
+  const SimulationResult planned = simulateClimb(plan, o);
   ASSERT_FALSE(planned.succeeded);
   ASSERT_GT(planned.landing_errors.back(), o.site_tolerance);
 
   o.replan_misses = true;
-  const ClimbSimulation sim = simulateClimb(plan, o);
+  const SimulationResult sim = simulateClimb(plan, o);
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_EQ(sim.replanned_hops, 1u);
   EXPECT_EQ(sim.replans_failed, 0u);
@@ -262,19 +255,19 @@ TEST(ClimbSimulation, AHopWhosePlannedFlightWouldPullAnAnchorOffIsReSolved) {
   // (GripsTooWeakToHoldAFallReportTheFall). The last hop's thrust turned 30 degrees about the
   // wall's normal, flown open-loop, carries the robot metres to the side until its tether pulls
   // the anchors off; re-solved before take-off it lands on its site and nothing lets go.
-  Plan plan = withLastHopTurned(30.0);
+  planner::Plan plan = withLastHopTurned(30.0);
   plan.wall_spines = 10.0;
-  const PlannedHop& last = plan.hops.back();
+  const planner::PlannedHop& last = plan.hops.back();
   SimulationOptions o = asPlannedOpenLoop(0.0);
   o.correct_misses = true;  // a correction would be counted: the re-solved hop needs none
-  const ClimbSimulation planned = simulateClimb(plan, o);
+  const SimulationResult planned = simulateClimb(plan, o);
   EXPECT_FALSE(planned.succeeded);
   EXPECT_FALSE(planned.let_go.empty());
   EXPECT_THAT(planned.message, HasSubstr("in flight: robot " + std::to_string(last.robot) +
                                          " on hop " + std::to_string(plan.hops.size())));
 
   o.replan_misses = true;
-  const ClimbSimulation sim = simulateClimb(plan, o);
+  const SimulationResult sim = simulateClimb(plan, o);
   ASSERT_TRUE(sim.succeeded) << sim.message;
   EXPECT_TRUE(sim.let_go.empty());
   EXPECT_EQ(sim.replanned_hops, 1u);
@@ -285,15 +278,15 @@ TEST(ClimbSimulation, AHopWhosePlannedFlightWouldPullAnAnchorOffIsReSolved) {
 }
 
 TEST(ClimbSimulation, GripsTooWeakToHoldAFallReportTheFall) {
-  Plan plan = shortPlan();
+  planner::Plan plan = shortPlan();
   // 15 N a grip: each anchor holds itself and the pull of a hopping robot's tether, not the
   // snatch of a falling one.
   plan.wall_spines = 10.0;
-  const ClimbSimulation plain = simulateClimb(plan);
+  const SimulationResult plain = simulateClimb(plan);
   EXPECT_TRUE(plain.succeeded) << plain.message;
   SimulationOptions o;
   o.fail_grips = {{1, 1}};
-  const ClimbSimulation sim = simulateClimb(plan, o);
+  const SimulationResult sim = simulateClimb(plan, o);
   EXPECT_FALSE(sim.succeeded);
   EXPECT_FALSE(sim.let_go.empty());
   EXPECT_EQ(sim.let_go.size(), sim.let_go_times.size());
@@ -305,17 +298,18 @@ TEST(ClimbSimulation, EachAnchorHoldsWhatItsSiteHolds) {
   // The plan's 30-spine grips hold a slipping robot's fall (AFailedGripHangsAndRecovers); the
   // same sites rated at 10 spines a grip (given as the plan's site source, as a terrain's are)
   // do not.
-  const Plan& plan = shortPlan();
-  const Scenario s = gaitScenario();
-  const FlatWallSites weak(-0.5, 2.0, -0.2, 6.0, 0.01,
-                           dynamics::GripCapacity::isotropic(10.0 * s.microspines.capacity_mean,
-                                                             s.microspines.pull_off_fraction));
+  const planner::Plan& plan = shortPlan();
+  const planner::Scenario s = gaitScenario();
+  const planner::FlatWallSites weak(
+      -0.5, 2.0, -0.2, 6.0, 0.01,
+      dynamics::GripCapacity::isotropic(10.0 * s.microspines.capacity_mean,
+                                        s.microspines.pull_off_fraction));
   SimulationOptions o;
   o.fail_grips = {{1, 1}};
-  const ClimbSimulation strong = simulateClimb(plan, o);
+  const SimulationResult strong = simulateClimb(plan, o);
   EXPECT_TRUE(strong.succeeded) << strong.message;
   o.sites = &weak;
-  const ClimbSimulation sim = simulateClimb(plan, o);
+  const SimulationResult sim = simulateClimb(plan, o);
   EXPECT_FALSE(sim.succeeded);
   EXPECT_FALSE(sim.let_go.empty());
   EXPECT_THAT(sim.message, HasSubstr("falls"));
@@ -333,7 +327,7 @@ TEST(ClimbSimulation, FailGripSpecsAreChecked) {
     validateFailGrips(shortPlan(), {{5, 1}});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "--fail-grip");
+    EXPECT_EQ(e.key(), "fail_grips");
     EXPECT_THAT(e.detail(), HasSubstr("robot=5 does not exist"));
   }
   EXPECT_THROW(validateFailGrips(shortPlan(), {{1, 3}}), InputError);  // robot 1 has 2 hops
@@ -350,4 +344,4 @@ TEST(ClimbSimulation, CsvHasEveryRobotAndTheCentre) {
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::simulation

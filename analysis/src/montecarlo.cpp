@@ -1,4 +1,4 @@
-#include "cliffhop/planner/montecarlo.hpp"
+#include "cliffhop/analysis/montecarlo.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,12 +13,12 @@
 #include <type_traits>
 #include <utility>
 
+#include "cliffhop/analysis/tether_load_model.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/core/random.hpp"
-#include "cliffhop/planner/tether_load_model.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 namespace {
 
@@ -283,7 +283,7 @@ std::vector<double> SharedLoadModel::anchorLoads(int robots, FailingSet /*failin
 
 std::span<const std::string_view> knownLoadModelNames() { return kModelNames; }
 
-std::unique_ptr<LoadModel> makeLoadModel(std::string_view name, const Scenario& scenario) {
+std::unique_ptr<LoadModel> makeLoadModel(std::string_view name, const planner::Scenario& scenario) {
   if (name == "shared") {
     return std::make_unique<SharedLoadModel>(scenario.robot.mass, scenario.body.surface_gravity);
   }
@@ -421,7 +421,7 @@ MonteCarloOptions MonteCarloOptions::normalized() const {
   return o;
 }
 
-MonteCarloOptions monteCarloOptionsFor(const Scenario& scenario) {
+MonteCarloOptions monteCarloOptionsFor(const planner::Scenario& scenario) {
   MonteCarloOptions o;
   o.capacity = CapacityDistribution::uniform(scenario.microspines.capacity.lo,
                                              scenario.microspines.capacity.hi);
@@ -574,7 +574,7 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
         const auto now = Clock::now();
         if (now - last >= std::chrono::milliseconds(100)) {
           last = now;
-          progress(static_cast<double>(d) / static_cast<double>(total_work));
+          progress(static_cast<double>(d) / static_cast<double>(total_work), {});
         }
       }
     }
@@ -597,7 +597,7 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
     worker(true);
     for (auto& th : pool) th.join();
   }
-  if (progress) progress(1.0);
+  if (progress) progress(1.0, {});
 
   // Reduce in block order.
   MonteCarloResult result;
@@ -622,4 +622,4 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
   return result;
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,4 +1,4 @@
-#include "cliffhop/planner/gait_optimizer.hpp"
+#include "cliffhop/analysis/gait_optimizer.hpp"
 
 #include <nlopt.h>
 
@@ -15,7 +15,7 @@
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -23,12 +23,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// The grip sites of one round of a fixed gait on the flat wall y = 0: site r is robot r's
 /// start, site N + r the same raised by the rise. Exact positions, so that the stance checker
 /// sees the rise itself and not the nearest site of a grid.
-class RoundSites final : public SiteSource {
+class RoundSites final : public planner::SiteSource {
  public:
-  RoundSites(const Scenario& s, double rise, const dynamics::GripCapacity& grip) {
+  RoundSites(const planner::Scenario& s, double rise, const dynamics::GripCapacity& grip) {
     for (int raised = 0; raised < 2; ++raised) {
       for (const Eigen::Vector3d& p : s.formation.positions) {
-        PlannerSite site;
+        planner::PlannerSite site;
         site.position = Eigen::Vector3d(p.x(), 0.0, p.z() + raised * rise);
         site.grip = grip;
         sites_.push_back(site);
@@ -36,7 +36,7 @@ class RoundSites final : public SiteSource {
     }
   }
   [[nodiscard]] std::size_t size() const override { return sites_.size(); }
-  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
+  [[nodiscard]] const planner::PlannerSite& site(std::size_t i) const override { return sites_[i]; }
   void near(const Eigen::Vector3d& p, double radius,
             std::vector<std::uint32_t>& out) const override {
     out.clear();
@@ -49,7 +49,7 @@ class RoundSites final : public SiteSource {
   }
 
  private:
-  std::vector<PlannerSite> sites_;
+  std::vector<planner::PlannerSite> sites_;
 };
 
 /// What a stance checker's reason says failed (stance_checker.cpp's wording).
@@ -93,7 +93,7 @@ GaitOptions massAware(GaitOptions g) {
 /// The NLopt problem of one hop_at_once: maximise the continuous climb over (rise, throttle),
 /// the variables whose range is not empty (\ref free) given to NLopt, the others held.
 struct ClimbObjective {
-  const Scenario* scenario;
+  const planner::Scenario* scenario;
   double propellant;
   GaitOptions gait;
   std::array<double, 2> point{};  // (rise, throttle); the held variables keep their value
@@ -132,8 +132,8 @@ struct RunBound {
   double contingency_margin{0.0};
 };
 
-RunBound runBound(const Scenario& s, double mass, int hop_at_once, const GaitSearchOptions& o,
-                  bool contingency) {
+RunBound runBound(const planner::Scenario& s, double mass, int hop_at_once,
+                  const GaitSearchOptions& o, bool contingency) {
   RunBound b;
   const double cap = 2.0 * s.tethers.max_length;
   RoundVerdict v = checkGaitRound(s, mass, o.rise_min, hop_at_once, o, contingency);
@@ -192,7 +192,7 @@ bool better(const ClimbBudget& a, const ClimbBudget& b) {
 }
 
 /// The best gait with \p hop_at_once robots at a time (its rise bound already found).
-GaitChoice optimiseOne(const Scenario& s, double propellant, const GaitOptions& baseline,
+GaitChoice optimiseOne(const planner::Scenario& s, double propellant, const GaitOptions& baseline,
                        const RoundVerdict& baseline_round, const RiseBound& bound, int hop_at_once,
                        const GaitSearchOptions& o) {
   GaitChoice c;
@@ -374,21 +374,21 @@ std::string describe(GaitLimit limit) {
   return "no constraint";
 }
 
-RoundVerdict checkGaitRound(const Scenario& s, double mass, double rise, int hop_at_once,
+RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise, int hop_at_once,
                             const GaitSearchOptions& o, bool contingency) {
   const int n = s.formation.robots;
   const RoundSites sites(
       s, rise,
       dynamics::GripCapacity::isotropic(o.wall_spines * s.microspines.capacity_mean,
                                         s.microspines.pull_off_fraction));
-  StanceOptions so;
+  planner::StanceOptions so;
   so.dynamic_catch = o.dynamic_catch;
-  const StanceChecker checker(s, sites, so);
+  const planner::StanceChecker checker(s, sites, so);
   std::vector<std::uint32_t> stance(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) stance[static_cast<std::size_t>(r)] = static_cast<std::uint32_t>(r);
   RoundVerdict v;
   v.equilibrium_margin = v.contingency_margin = kInf;
-  auto take = [&](const StanceVerdict& sv) {
+  auto take = [&](const planner::StanceVerdict& sv) {
     if (!sv.valid) {
       v.reason = sv.reason;
       v.limit = classify(sv.reason);
@@ -418,7 +418,8 @@ RoundVerdict checkGaitRound(const Scenario& s, double mass, double rise, int hop
   return v;
 }
 
-RiseBound riseBound(const Scenario& s, double mass, int hop_at_once, const GaitSearchOptions& o) {
+RiseBound riseBound(const planner::Scenario& s, double mass, int hop_at_once,
+                    const GaitSearchOptions& o) {
   checkOptions(o);
   const int n = s.formation.robots;
   if (hop_at_once < 1 || hop_at_once >= n) {
@@ -438,7 +439,7 @@ RiseBound riseBound(const Scenario& s, double mass, int hop_at_once, const GaitS
   return b;
 }
 
-GaitOptimum optimiseGait(const Scenario& s, double propellant, const GaitOptions& baseline,
+GaitOptimum optimiseGait(const planner::Scenario& s, double propellant, const GaitOptions& baseline,
                          const GaitSearchOptions& o) {
   checkOptions(o);
   GaitOptimum out;
@@ -475,4 +476,4 @@ double burnCoastPropellantPerMetre(double mass, double thrust, double isp, doubl
   return (mass / c) * std::sqrt(2.0 * g / rise) * std::sqrt(n / (n - 1.0));
 }
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -37,11 +37,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cliffhop/analysis/budget.hpp"
 #include "cliffhop/core/fields.hpp"
-#include "cliffhop/planner/budget.hpp"
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 /// How raw values become fitness values in [0, 1] (1 the fittest) over the systems compared.
 enum class Normalisation {
@@ -131,15 +132,6 @@ inline constexpr Choice<TradeLoadModel> kTradeLoadModelNames[] = {
     {"tethered", TradeLoadModel::kTethered},
     {"dynamic", TradeLoadModel::kDynamic},
 };
-
-/// Name of a choice value ("min-max", ...).
-template <class E, std::size_t K>
-[[nodiscard]] std::string choiceName(const Choice<E> (&names)[K], E value) {
-  for (const auto& c : names) {
-    if (c.value == value) return std::string(c.name);
-  }
-  return "?";
-}
 
 /// Every choice of the trade study. The defaults: see docs/trade-study.md for why.
 struct TradeStudyOptions {
@@ -306,15 +298,16 @@ struct FormulaStudy {
 /// Spines needed per N for k = n failing from the Monte Carlo (critical + 1), absent when not
 /// bracketed by the spine counts tried or when n >= N.
 [[nodiscard]] std::vector<std::optional<int>> monteCarloSpinesNeeded(
-    const Scenario& scenario, const TradeStudyOptions& options, std::span<const int> robots,
-    int hop_at_once);
+    const planner::Scenario& scenario, const TradeStudyOptions& options,
+    std::span<const int> robots, int hop_at_once);
 
 /// The formula study of \p robots (each 2–8, distinct) with \p hop_at_once robots hopping.
 /// With spines = montecarlo, \p mc_spines (from \ref monteCarloSpinesNeeded) is used when given,
 /// else computed. Throws InputError for bad options.
 [[nodiscard]] FormulaStudy runFormulaStudy(
-    const Scenario& scenario, const TradeStudyOptions& options, std::span<const int> robots,
-    int hop_at_once, const std::vector<std::optional<int>>* mc_spines = nullptr);
+    const planner::Scenario& scenario, const TradeStudyOptions& options,
+    std::span<const int> robots, int hop_at_once,
+    const std::vector<std::optional<int>>* mc_spines = nullptr);
 
 /// One line of a sensitivity table: one choice changed from the options, the best N for each n.
 struct SensitivityRow {
@@ -327,7 +320,7 @@ struct SensitivityRow {
 };
 
 /// Where the formula optimum moves as each open choice varies, one at a time.
-[[nodiscard]] std::vector<SensitivityRow> formulaSensitivity(const Scenario& scenario,
+[[nodiscard]] std::vector<SensitivityRow> formulaSensitivity(const planner::Scenario& scenario,
                                                              const TradeStudyOptions& options,
                                                              std::span<const int> robots,
                                                              std::span<const int> hop_at_once);
@@ -340,21 +333,22 @@ struct PaperCheck {
   int best_one{0};                    ///< best N for n = 1 under the options
   int best_two{0};                    ///< best N for n = 2 under the options
 };
-[[nodiscard]] PaperCheck paperCheck(const Scenario& scenario, const TradeStudyOptions& options);
+[[nodiscard]] PaperCheck paperCheck(const planner::Scenario& scenario,
+                                    const TradeStudyOptions& options);
 
 // ---- The measured fitness -------------------------------------------------------------------
 
 /// The formation of \p robots robots for the study: the scenario itself for its own N, else the
 /// default grid with the tethers of \p scaling. Throws InputError when no valid network exists.
-[[nodiscard]] Scenario scenarioForRobots(const Scenario& scenario, int robots,
-                                         TetherScaling scaling);
+[[nodiscard]] planner::Scenario scenarioForRobots(const planner::Scenario& scenario, int robots,
+                                                  TetherScaling scaling);
 
 /// Whether the fixed gait's stances of one round hold on the flat wall whose grips engage
 /// \p wall_spines spines (the checks planFixedGait makes, equilibrium and contingency, at the
 /// start mass, without solving the hops; the stances repeat every round). When not, \p why
 /// says where and why.
-[[nodiscard]] bool gaitStancesHold(const Scenario& scenario_n, int wall_spines, int hop_at_once,
-                                   double hop_rise, std::string& why);
+[[nodiscard]] bool gaitStancesHold(const planner::Scenario& scenario_n, int wall_spines,
+                                   int hop_at_once, double hop_rise, std::string& why);
 
 /// Time and propellant of the gait for one N.
 struct ClimbMeasurement {
@@ -368,15 +362,13 @@ struct ClimbMeasurement {
   double solve_seconds{0.0};      ///< wall time spent planning [s]
 };
 
-/// Called after each N is measured: (systems done, systems in all).
-using TradeProgress = std::function<void(int done, int total)>;
-
-/// Plan (or budget) one round-trip of the gait for every N of \p robots.
-[[nodiscard]] std::vector<ClimbMeasurement> measureClimbs(const Scenario& scenario,
+/// Plan (or budget) one round-trip of the gait for every N of \p robots; \p progress is told
+/// after each N ("3 of 7 formations").
+[[nodiscard]] std::vector<ClimbMeasurement> measureClimbs(const planner::Scenario& scenario,
                                                           const TradeStudyOptions& options,
                                                           std::span<const int> robots,
                                                           int hop_at_once,
-                                                          const TradeProgress& progress = {});
+                                                          const ProgressFn& progress = {});
 
 /// P(the formation falls | k of the n hoppers fail to grip) for N, k = 1..n, S spines, from
 /// the Monte Carlo.
@@ -389,9 +381,10 @@ struct FallTable {
   std::vector<double> p;
   [[nodiscard]] double at(int robots, int failing, int spines) const;
 };
-[[nodiscard]] FallTable fallTable(const Scenario& scenario, const TradeStudyOptions& options,
-                                  TradeLoadModel model, std::span<const int> robots,
-                                  std::span<const int> spines, int max_failing);
+[[nodiscard]] FallTable fallTable(const planner::Scenario& scenario,
+                                  const TradeStudyOptions& options, TradeLoadModel model,
+                                  std::span<const int> robots, std::span<const int> spines,
+                                  int max_failing);
 
 /// One formation size of the measured study.
 struct MeasuredRow {
@@ -428,7 +421,8 @@ struct MeasuredStudy {
 /// hops do not depend on these); with climb = plan, a formation whose gait stances do not hold
 /// at another engaged_spines (\ref gaitStancesHold) is infeasible there.
 [[nodiscard]] std::vector<SensitivityRow> measuredSensitivity(
-    const Scenario& scenario, const TradeStudyOptions& options, std::span<const int> robots,
-    std::span<const int> hop_at_once, std::span<const std::vector<ClimbMeasurement>> climbs_per_n);
+    const planner::Scenario& scenario, const TradeStudyOptions& options,
+    std::span<const int> robots, std::span<const int> hop_at_once,
+    std::span<const std::vector<ClimbMeasurement>> climbs_per_n);
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,17 +1,17 @@
-#include "cliffhop/planner/budget.hpp"
+#include "cliffhop/analysis/budget.hpp"
 
 #include <gtest/gtest.h>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/dynamics/burn_coast.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 namespace {
 
 TEST(Budget, ThePapersGaitGivesThePapersNumbers) {
   // Sec. V: 4 robots, 1 kg of propellant each, Mars, 1.27 m hops of 5 g, one at a time:
   // 200 hops per robot, 254 m in 1200 s.
-  const ClimbBudget b = fixedGaitBudget(defaultScenario(), 1.0, GaitOptions{});
+  const ClimbBudget b = fixedGaitBudget(planner::defaultScenario(), 1.0, GaitOptions{});
   ASSERT_TRUE(b.feasible);
   EXPECT_EQ(b.hops_per_robot, 200);
   EXPECT_NEAR(b.climb, 254.0, 1e-9);
@@ -23,8 +23,8 @@ TEST(Budget, ThePapersGaitGivesThePapersNumbers) {
 TEST(Budget, MassAwareAccountingClimbsFarther) {
   GaitOptions g;
   g.accounting = PropellantAccounting::kMassAware;
-  const ClimbBudget paper = fixedGaitBudget(defaultScenario(), 1.0, GaitOptions{});
-  const ClimbBudget aware = fixedGaitBudget(defaultScenario(), 1.0, g);
+  const ClimbBudget paper = fixedGaitBudget(planner::defaultScenario(), 1.0, GaitOptions{});
+  const ClimbBudget aware = fixedGaitBudget(planner::defaultScenario(), 1.0, g);
   EXPECT_GT(aware.climb, paper.climb * 1.1);
   EXPECT_LT(aware.last_hop_propellant, aware.first_hop_propellant);
   // The last hop is made at (nearly) the dry mass: check it against the closed form there.
@@ -38,8 +38,8 @@ TEST(Budget, MassAwareAccountingClimbsFarther) {
 TEST(Budget, HoppingTwoAtOnceHalvesTheTime) {
   GaitOptions two;
   two.hop_at_once = 2;
-  const ClimbBudget one = fixedGaitBudget(defaultScenario(), 1.0, GaitOptions{});
-  const ClimbBudget b = fixedGaitBudget(defaultScenario(), 1.0, two);
+  const ClimbBudget one = fixedGaitBudget(planner::defaultScenario(), 1.0, GaitOptions{});
+  const ClimbBudget b = fixedGaitBudget(planner::defaultScenario(), 1.0, two);
   EXPECT_DOUBLE_EQ(b.climb, one.climb);
   EXPECT_NEAR(b.time, one.time / 2.0, 1e-9);
 }
@@ -47,23 +47,23 @@ TEST(Budget, HoppingTwoAtOnceHalvesTheTime) {
 TEST(Budget, LongerHopsCostLessPerMetre) {
   GaitOptions longer;
   longer.hop_rise = 3.0;
-  EXPECT_GT(fixedGaitBudget(defaultScenario(), 1.0, longer).climb,
-            fixedGaitBudget(defaultScenario(), 1.0, GaitOptions{}).climb);
+  EXPECT_GT(fixedGaitBudget(planner::defaultScenario(), 1.0, longer).climb,
+            fixedGaitBudget(planner::defaultScenario(), 1.0, GaitOptions{}).climb);
 }
 
 TEST(Budget, ABadGaitIsAnInputErrorAndAWeakEngineInfeasible) {
   GaitOptions g;
   g.hop_at_once = 4;  // nobody left anchored
-  EXPECT_THROW((void)fixedGaitBudget(defaultScenario(), 1.0, g), InputError);
+  EXPECT_THROW((void)fixedGaitBudget(planner::defaultScenario(), 1.0, g), InputError);
   g = GaitOptions{};
   g.hop_rise = -1.0;
-  EXPECT_THROW((void)fixedGaitBudget(defaultScenario(), 1.0, g), InputError);
+  EXPECT_THROW((void)fixedGaitBudget(planner::defaultScenario(), 1.0, g), InputError);
   g = GaitOptions{};
   g.throttle = 0.5;  // 8 N against 11.1 N of weight
-  const ClimbBudget b = fixedGaitBudget(defaultScenario(), 1.0, g);
+  const ClimbBudget b = fixedGaitBudget(planner::defaultScenario(), 1.0, g);
   EXPECT_FALSE(b.feasible);
   EXPECT_NE(b.reason.find("thrust-to-weight"), std::string::npos);
 }
 
 }  // namespace
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -37,9 +37,10 @@
 #include <string_view>
 #include <vector>
 
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
-namespace cliffhop::planner {
+namespace cliffhop::analysis {
 
 /// Robots that fail to grip, one bit per robot: bit i set when robot i (0-based) does not grip.
 using FailingSet = std::uint32_t;
@@ -111,7 +112,7 @@ class FunctionLoadModel final : public LoadModel {
 /// dynamic (TetherLoadModel of tether_load_model.hpp, with its default options). Throws
 /// InputError (key "model") for an unknown name.
 [[nodiscard]] std::unique_ptr<LoadModel> makeLoadModel(std::string_view name,
-                                                       const Scenario& scenario);
+                                                       const planner::Scenario& scenario);
 
 /// How the holding force of one engaged spine is distributed.
 struct CapacityDistribution {
@@ -151,7 +152,6 @@ struct CapacityDistribution {
 
 /// Called with the fraction done, in [0, 1], from the thread that called \ref runMonteCarlo,
 /// at most about every 0.1 s and once with 1 at the end.
-using ProgressFn = std::function<void(double fraction)>;
 
 /// What to estimate.
 struct MonteCarloOptions {
@@ -171,7 +171,7 @@ struct MonteCarloOptions {
 };
 
 /// The defaults for \p scenario: capacity uniform over its microspines.capacity_n.
-[[nodiscard]] MonteCarloOptions monteCarloOptionsFor(const Scenario& scenario);
+[[nodiscard]] MonteCarloOptions monteCarloOptionsFor(const planner::Scenario& scenario);
 
 /// One estimate: P(fail) for N robots, k failing, S spines per anchor.
 struct FailureRow {
@@ -228,4 +228,4 @@ struct WilsonInterval {
                                              const LoadModel& model,
                                              const ProgressFn& progress = {});
 
-}  // namespace cliffhop::planner
+}  // namespace cliffhop::analysis

@@ -1,0 +1,94 @@
+#include "cliffhop/api/climb_planner.hpp"
+
+#include <chrono>
+#include <string>
+
+#include "cliffhop/core/error.hpp"
+#include "cliffhop/dynamics/gravity.hpp"
+#include "cliffhop/dynamics/hop_request.hpp"
+#include "cliffhop/planner/stance_search.hpp"
+
+namespace cliffhop {
+namespace {
+
+planner::SearchObjective weightsOf(const PlanRequest& r) {
+  switch (r.objective) {
+    case PlanObjective::propellant:
+      return {1.0, 0.0, 0.0};
+    case PlanObjective::time:
+      return {0.0, 1.0, 0.0};
+    case PlanObjective::risk:
+      return {0.0, 0.0, 1.0};
+    case PlanObjective::weighted:
+      break;
+  }
+  return {r.weight_propellant_per_kg, r.weight_time_per_s, r.weight_risk};
+}
+
+}  // namespace
+
+ClimbPlanner::ClimbPlanner(const Scenario& scenario, const Terrain& terrain)
+    : scenario_(scenario), terrain_(terrain) {
+  scenario_.resolve();
+}
+
+ClimbPlanner::~ClimbPlanner() = default;
+ClimbPlanner::ClimbPlanner(ClimbPlanner&&) noexcept = default;
+ClimbPlanner& ClimbPlanner::operator=(ClimbPlanner&&) noexcept = default;
+
+PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progress) {
+  asked.validate(scenario_.formation.robots);
+  PlanRequest request = asked;
+  if (request.planner == PlannerKind::automatic) {
+    request.planner = terrain_.isFlatWall() ? PlannerKind::fixed_gait : PlannerKind::stance_search;
+  }
+  const Scenario& s = scenario_;
+  PlanResult r;
+  if (request.planner == PlannerKind::fixed_gait) {
+    // Sites every 1 cm on the flat wall: the gait's hops land where it says.
+    const auto sites = terrain_.sites(s, request.goal_height_m, 0.01);
+    planner::FixedGaitOptions gait;
+    gait.hop_at_once = request.hop_at_once;
+    gait.hop_rise = request.hop_rise_m;
+    gait.site_radius = request.site_radius_m;
+    gait.stance.dynamic_catch = request.dynamic_catch;
+    r = planner::planFixedGait(s, *sites, request.goal_height_m, gait, progress);
+  } else {
+    // Sites every 5 cm on the flat wall: each expansion ranks every site within reach.
+    const auto sites = terrain_.sites(s, request.goal_height_m, 0.05);
+    planner::SearchOptions so;
+    so.planner = request.plannerName();
+    so.hop_at_once = request.hop_at_once;
+    so.stance.dynamic_catch = request.dynamic_catch;
+    so.time_limit = request.time_limit_s;
+    so.horizon = request.horizon_m;
+    so.heuristic_weight = request.heuristic_weight;
+    so.objective = weightsOf(request);
+    if (!table_) {
+      dynamics::HopLimits limits;
+      limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
+      table_ = std::make_unique<planner::HopCostModel>(s.robot, dynamics::GravityField::of(s.body),
+                                                       limits);
+    }
+    std::string why;
+    const auto start = planner::startStance(s, *sites, request.site_radius_m, why);
+    if (start.empty()) {
+      r.status = PlanStatus::invalid_start;
+      r.reason = why;
+      r.plan.scenario = s;
+      r.plan.planner = so.planner;
+      r.plan.goal_height = request.goal_height_m;
+    } else {
+      // Every hop solved exactly; one that cannot be is planned round.
+      r = planner::planClimb(s, *sites, *table_, start, request.goal_height_m, so,
+                             request.objectiveName());
+    }
+  }
+  r.plan.objective = request.objectiveName();
+  r.plan.scenario.plan = request;  // the plan file records what it was made with
+  if (const auto spines = terrain_.wallSpines()) r.plan.wall_spines = *spines;
+  if (!terrain_.file().empty()) r.plan.terrain_file = terrain_.file().string();
+  return r;
+}
+
+}  // namespace cliffhop
