@@ -10,7 +10,7 @@ function(cliffhop_add_tests)
     cliffhop::build_flags)
   target_compile_definitions(${T_NAME} PRIVATE
     CLIFFHOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CLIFFHOP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    CLIFFHOP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 

@@ -301,7 +301,7 @@ check "terrain same seed same file" run 0 terrain generate --out "$tmp/c2.bt" --
 check "terrain generation is deterministic" cmp -s "$tmp/c.bt" "$tmp/c2.bt"
 check "terrain generate .ot" run 0 terrain generate --out "$tmp/c.ot" --width 4 --height 6 --rating-spines 8
 check "terrain info .ot" run 0 terrain info "$tmp/c.ot" --json
-check "terrain info real scan" run 0 terrain info "$src/../shared/data/octomap-fr079-corridor.bt" --json
+check "terrain info real scan" run 0 terrain info "$src/tests/data/octomap-fr079-corridor.bt" --json
 check "terrain real scan resolution" has '"resolution_m": 0.08' "$tmp/out"
 { echo "# a wall"; for i in $(seq 0 59); do for k in $(seq 0 79); do echo "0.$((i % 10))$i $(( (i * k) % 7 ))e-3 $k.$((i % 10))"; done; done; } >"$tmp/wall.xyz"
 check "terrain import xyz" run 0 terrain import "$tmp/wall.xyz" --out "$tmp/w.bt" --resolution 0.2 --json

@@ -16,7 +16,7 @@ namespace {
 using namespace cliffhop::terrain;
 namespace fs = std::filesystem;
 
-const std::string kCorridor = std::string(CLIFFHOP_SHARED_DIR) + "/data/octomap-fr079-corridor.bt";
+const std::string kCorridor = std::string(CLIFFHOP_TEST_DATA_DIR) + "/octomap-fr079-corridor.bt";
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / "cliffhop-test-octree-file";

@@ -97,7 +97,7 @@ TEST(ScannedTerrain, BadCloudsAreErrors) {
 
 TEST(ScannedTerrain, TheCorridorScanBecomesATerrain) {
   std::shared_ptr<octomap::OcTree> tree =
-      readOctree(std::string(CLIFFHOP_SHARED_DIR) + "/data/octomap-fr079-corridor.bt");
+      readOctree(std::string(CLIFFHOP_TEST_DATA_DIR) + "/octomap-fr079-corridor.bt");
   ImportParams p = quick();
   p.sites.spacing = 0.5;
   const Terrain t = terrainFromOctree(tree, p);
