@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <random>
 #include <set>
+#include <thread>
 #include <vector>
 
 namespace cliffhop {
@@ -130,8 +131,37 @@ TEST(Uniform12, MomentsOfAMillionDraws) {
   EXPECT_GT(hi, 2.0 - 1e-4);
 }
 
-TEST(BlockSeed, DependsOnEveryPartAndNothingElse) {
-  EXPECT_EQ(blockSeed(7, 3, 11), blockSeed(7, 3, 11));
+// The documented definition, three SplitMix64 rounds: a = SplitMix64(7)(), b = SplitMix64(a ^ 3)(),
+// c = SplitMix64(b ^ 11)(). The value was computed outside this code, from the reference
+// splitmix64.c step in Python (a = 0x63cbe1e459320dd7, b = 0x6baa78681a99f995), so a change
+// of the rounds, their order or the way the parts are combined fails here. Saved seeds and
+// Monte Carlo results depend on it staying fixed.
+TEST(BlockSeed, MatchesTheThreeSplitMix64Rounds) {
+  EXPECT_EQ(SplitMix64(7)(), 0x63cbe1e459320dd7ULL);
+  EXPECT_EQ(SplitMix64(0x63cbe1e459320dd7ULL ^ 3)(), 0x6baa78681a99f995ULL);
+  EXPECT_EQ(blockSeed(7, 3, 11), 0x6fc9f6dc4fdd3c43ULL);
+  static_assert(blockSeed(7, 3, 11) == 0x6fc9f6dc4fdd3c43ULL);  // and at compile time
+}
+
+// The same (seed, stream, block) gives the same stream from any thread: no hidden state.
+TEST(BlockSeed, IsTheSameOnEveryThread) {
+  std::array<std::uint64_t, 4> from_threads{};
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < from_threads.size(); ++i) {
+    threads.emplace_back([&from_threads, i] {
+      Xoshiro256StarStar g = blockGenerator(7, 3, 11);
+      for (int k = 0; k < 1000; ++k) (void)g();
+      from_threads[i] = g();
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  Xoshiro256StarStar g(0x6fc9f6dc4fdd3c43ULL);
+  for (int k = 0; k < 1000; ++k) (void)g();
+  const std::uint64_t expected = g();
+  for (const std::uint64_t v : from_threads) EXPECT_EQ(v, expected);
+}
+
+TEST(BlockSeed, DependsOnEveryPart) {
   std::set<std::uint64_t> seen;
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
     for (std::uint64_t stream = 0; stream < 4; ++stream) {

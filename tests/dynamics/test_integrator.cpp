@@ -311,9 +311,13 @@ TEST(Dopri5, StepControllerPowersAreAccurate) {
     RecordProperty("pow_rel_error_q" + formatNumber(q, 3), formatNumber(worst, 3));
     EXPECT_LT(worst, 2e-9) << "q = " << q;
   }
-  // Made once per exponent and shared.
-  EXPECT_EQ(detail::sharedControllerPower(0.085), detail::sharedControllerPower(0.085));
-  EXPECT_NE(detail::sharedControllerPower(0.085), detail::sharedControllerPower(0.1));
+  // Made once per exponent and shared: asked again, after another exponent was made, the
+  // same object comes back (a fresh table per call would have another address).
+  const detail::ControllerPower* const first = detail::sharedControllerPower(0.085);
+  const detail::ControllerPower* const other = detail::sharedControllerPower(0.1);
+  EXPECT_NE(first, other);
+  EXPECT_EQ(detail::sharedControllerPower(0.085), first);
+  EXPECT_EQ(detail::sharedControllerPower(0.1), other);
 }
 
 TEST(Dopri5, StepRatioBoundsAreExact) {
