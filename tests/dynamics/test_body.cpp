@@ -13,13 +13,18 @@ TEST(Body, KnownBodiesIncludeThePapersAndEarth) {
   EXPECT_FALSE(findBody("europa").has_value());
 }
 
-TEST(Body, SurfaceGravityAgreesWithGmOverRSquared) {
-  // g is stored as the paper uses it; GM/R^2 from the IAU values must agree to within the
-  // effects of spin and shape (a few per cent), or one of the two is mistyped.
+TEST(Body, SurfaceGravityIsGmOverRSquared) {
+  // One consistent set: the uniform model's g is the inverse-square model's GM/R^2 at the
+  // start, to the 4 digits the table keeps, or one of the three is mistyped (body.cpp).
   for (const Body& b : knownBodies()) {
     const double g_point = b.gm / (b.mean_radius * b.mean_radius);
-    EXPECT_NEAR(g_point / b.surface_gravity, 1.0, 0.03) << b.name;
+    EXPECT_NEAR(g_point / b.surface_gravity, 1.0, 1e-3) << b.name;
   }
+  // The default body is Mars, the same values.
+  const Body mars = *findBody("mars");
+  EXPECT_EQ(Body{}.surface_gravity, mars.surface_gravity);
+  EXPECT_EQ(Body{}.gm, mars.gm);
+  EXPECT_EQ(Body{}.mean_radius, mars.mean_radius);
 }
 
 TEST(Body, EscapeSpeedsMatchPublishedValues) {
@@ -27,7 +32,7 @@ TEST(Body, EscapeSpeedsMatchPublishedValues) {
   EXPECT_NEAR(findBody("ceres")->escapeSpeed(), 516.0, 10.0);
   EXPECT_NEAR(findBody("phobos")->escapeSpeed(), 11.3, 0.3);
   EXPECT_NEAR(findBody("moon")->escapeSpeed(), 2376.0, 10.0);
-  EXPECT_NEAR(findBody("mars")->escapeSpeed(), 5027.0, 10.0);
+  EXPECT_NEAR(findBody("mars")->escapeSpeed(), 5027.0, 10.0);  // 5022 at the equator
 }
 
 TEST(Body, SmallBodiesUseInverseSquareGravity) {

@@ -146,7 +146,7 @@ TEST(ScenarioIo, CrossFieldErrorsAreLocated) {
 }
 
 TEST(ScenarioIo, BodyByNameOrMapping) {
-  EXPECT_EQ(parseScenario("body: moon\n").body.surface_gravity, 1.62);
+  EXPECT_EQ(parseScenario("body: moon\n").body.surface_gravity, 1.624);
   EXPECT_EQ(parseScenario("body: Phobos\n").body.name, "phobos");
   const Scenario s = parseScenario("body: {name: phobos, surface_gravity_m_s2: 0.006}\n");
   EXPECT_EQ(s.body.surface_gravity, 0.006);

@@ -31,7 +31,7 @@ struct Body {
   std::string name{"mars"};                            ///< lower-case name, e.g. "mars"
   double surface_gravity{3.71};                        ///< surface gravity g [m/s^2]
   double gm{4.282837e13};                              ///< gravitational parameter GM [m^3/s^2]
-  double mean_radius{3389.5e3};                        ///< mean radius R [m]
+  double mean_radius{3396.2e3};                        ///< radius R [m] (see mean_radius_m)
   GravityModel gravity_model{GravityModel::kUniform};  ///< model used for hops
 
   /// Escape speed from the surface, sqrt(2 GM / R) [m/s].
@@ -46,14 +46,17 @@ struct Body {
              "surface gravity g used by the uniform model and by the paper's statics");
     v.number("gm_m3_s2", s.gm, Bounds::positive(), "m^3/s^2",
              "gravitational parameter GM used by the inverse-square model");
-    v.number("mean_radius_m", s.mean_radius, Bounds::positive(), "m", "mean radius R");
+    v.number("mean_radius_m", s.mean_radius, Bounds::positive(), "m",
+             "radius R, the depth of the inverse-square model's point mass: the mean radius, "
+             "but Mars's equatorial one, where its surface gravity 3.71 is given");
     v.choice("gravity_model", s.gravity_model,
              std::span<const Choice<GravityModel>>(kGravityModelNames),
              "gravity during a hop: uniform or inverse_square");
   }
 };
 
-/// The bodies cliffhop knows: Mars, Moon, Ceres, Phobos, Earth (values in docs/physics.md).
+/// The bodies cliffhop knows: Mars, Moon, Ceres, Phobos, Earth (values and their sources in
+/// docs/physics.md and body.cpp; for each, surface_gravity is GM/R^2).
 [[nodiscard]] std::span<const Body> knownBodies();
 
 /// The known body called \p name (case-insensitive), if any.
