@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/dynamics/body.hpp"
 #include "cliffhop/dynamics/robot_params.hpp"
+#include "cliffhop/dynamics/root_finding.hpp"
 
 namespace cliffhop::dynamics {
 namespace {
@@ -23,6 +25,56 @@ TEST(BurnCoast, HeadlineHopOfThePaper) {
   EXPECT_NEAR(h->burnout_speed, 1.70, 0.01);
   EXPECT_NEAR(h->flight_time, 1.50, 0.005);
   EXPECT_NEAR(h->propellant, 0.005, 2e-5);
+}
+
+// docs/physics.md, "The thruster, calibrated": the paper gives no thrust or Isp, only the hop,
+// 1.27 m up a wall on Mars in 1.5 s on 5 g of propellant. Solve the burn-coast model for the
+// thrust and Isp that meet all three, and check that they are the defaults of ThrusterParams
+// (to the digits the defaults keep: 15.99 N, 340.2 s).
+TEST(BurnCoast, ThrusterCalibrationIsRederivedFromTheHeadlineHop) {
+  const RobotParams defaults;
+  const double m0 = defaults.mass;
+  const double g = findBody("mars")->surface_gravity;
+  constexpr double kRise = 1.27, kFlightTime = 1.5, kPropellant = 0.005;
+
+  // The burn that spends exactly 5 g at specific impulse isp: thrust = (5 g / tb) isp g0. The
+  // inner solve finds the tb whose apex is 1.27 m (the rise falls as the burn lengthens and
+  // the thrust with it), the outer one the isp whose flight takes 1.5 s.
+  const auto hopOf = [&](double isp, double tb) {
+    const double thrust = kPropellant / tb * isp * kStandardGravity;
+    return burnCoastForBurnTime(m0, thrust, isp, g, tb);
+  };
+  const auto burnTimeFor = [&](double isp) {
+    const double tb_hover = kPropellant * isp * kStandardGravity / (m0 * g);  // T = m0 g
+    const auto f = [&](double tb) { return hopOf(isp, tb).rise - kRise; };
+    const double lo = 0.05, hi = 0.95 * tb_hover;
+    const RootResult r = brentRoot(f, lo, hi, f(lo), f(hi), 1e-13);
+    EXPECT_TRUE(r.converged);
+    return r.x;
+  };
+  const auto flightTimeMiss = [&](double isp) {
+    return hopOf(isp, burnTimeFor(isp)).flight_time - kFlightTime;
+  };
+  const RootResult isp =
+      brentRoot(flightTimeMiss, 250.0, 450.0, flightTimeMiss(250.0), flightTimeMiss(450.0), 1e-10);
+  ASSERT_TRUE(isp.converged);
+  const double tb = burnTimeFor(isp.x);
+  const double thrust = kPropellant / tb * isp.x * kStandardGravity;
+  const BurnCoastHop h = hopOf(isp.x, tb);
+  EXPECT_NEAR(h.rise, kRise, 1e-9);
+  EXPECT_NEAR(h.flight_time, kFlightTime, 1e-9);
+  EXPECT_NEAR(h.propellant, kPropellant, 1e-12);
+
+  // Independently: the thrust's impulse cancels gravity's over the whole flight (at rest at
+  // both ends), c ln(m0 / (m0 - 5 g)) = g 1.5 s, which fixes c = Isp g0 alone.
+  const double c = g * kFlightTime / -std::log1p(-kPropellant / m0);
+  EXPECT_NEAR(isp.x, c / kStandardGravity, 1e-6);
+
+  RecordProperty("calibrated_thrust_n", std::to_string(thrust));
+  RecordProperty("calibrated_isp_s", std::to_string(isp.x));
+  EXPECT_NEAR(thrust, defaults.thruster.thrust_max, 0.005);  // 15.989 N
+  EXPECT_NEAR(isp.x, defaults.thruster.isp, 0.05);           // 340.199 s
+  EXPECT_NEAR(tb, 1.043, 5e-4);                              // docs/physics.md: burn 1.043 s
 }
 
 TEST(BurnCoast, ConstantMassLimitMatchesTheTextbookParabola) {
