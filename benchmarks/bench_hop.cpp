@@ -1,5 +1,5 @@
 // Hop optimisation: Ipopt's collocation against NLopt's shooting on the same hops, time per
-// solve and propellant against the closed-form burn-coast (issue 4's target: a 1.27 m Mars hop
+// solve and propellant against the closed-form burn-coast (the target: a 1.27 m Mars hop
 // in at most 10 ms median, within 0.5 % of the closed form).
 //
 // The benchmarks come in groups of one hop each, in this order, so that the table reads side by

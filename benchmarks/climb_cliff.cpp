@@ -1,4 +1,4 @@
-// The main job's speed target (issue 6): plan the paper's climb of 4 robots on Mars (254 m)
+// The speed target of planning a whole climb: plan the paper's climb of 4 robots on Mars (254 m)
 // on the default generated cliff, optimise every hop exactly, and validate the plan by
 // simulating the whole climb, on one core, in at most 60 s (plan: the stance search and every
 // hop solved exactly, planClimb). Prints each phase's wall and CPU

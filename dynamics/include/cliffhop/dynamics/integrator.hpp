@@ -595,7 +595,7 @@ class Dopri5 {
   /// allocation). With the right-hand side inlined into the step loop, GCC then places them
   /// itself (registers and stack slots), and no store to them can alias what the right-hand side
   /// reads through its references: on the hop of bench_integrator a solve is 5-7 % faster so,
-  /// and 3 % slower with the right-hand side out of line (issue #4; docs/simulation.md).
+  /// and 3 % slower with the right-hand side out of line (docs/simulation.md).
   /// Dynamic-size states use the members, so that one instance reused for many solves
   /// allocates once.
   static constexpr bool kLocalWork = State::SizeAtCompileTime != Eigen::Dynamic;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file gait_optimizer.hpp
-/// The gait that climbs highest on the propellant aboard (issue 6): the hop rise, the throttle
+/// The gait that climbs highest on the propellant aboard: the hop rise, the throttle
 /// and the number of robots hopping at once, chosen so that every stance of the gait is valid
 /// (stance_checker.hpp: tethers within their stop, anchors holding in equilibrium, and the
 /// contingency — the anchors hold the hopping robots if they fail to grip), with each hop the

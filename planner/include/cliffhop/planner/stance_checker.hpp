@@ -1,6 +1,6 @@
 #pragma once
 /// \file stance_checker.hpp
-/// When a stance of the formation is valid (issue 6): the tethers are within their maximum
+/// When a stance of the formation is valid: the tethers are within their maximum
 /// length, the formation is in equilibrium (eq. 9) with every anchor's load within what its
 /// site holds in that direction, and the contingency holds: if the robots about to hop fail to
 /// grip and hang from the tethers, the anchors still hold (statics, and optionally the peak
