@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <utility>
 
 #include "cliffhop/core/error.hpp"
+#include "cliffhop/dynamics/tether_catch.hpp"
+#include "cliffhop/dynamics/tether_statics.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -93,6 +97,72 @@ TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
   ASSERT_EQ(peaks.size(), 3u);
   for (std::size_t a = 0; a < 3; ++a) EXPECT_GE(peaks[a], loads[a] - 1e-6) << a;
   EXPECT_GT(peaks[0] + peaks[1] + peaks[2], 1.2 * total);
+}
+
+// The numbers docs/formation-failure.md quotes ("Why they differ": unequal sharing and snatch;
+// "Modelling choices": hub), at the defaults (Mars, 3 kg, star, 1.75 m, 100 N/m, 5 N s/m, 3 m
+// stop), to 0.1 N. A default that moves them fails here: correct the doc with what this test
+// prints (build/release/tests/test_planner
+// --gtest_filter=TetherLoadModel.TheLoadsFormationFailureMdQuotes).
+TEST(TetherLoadModel, TheLoadsFormationFailureMdQuotes) {
+  constexpr double kDocTol = 0.1;  // N
+  const Scenario s = defaultScenario();
+  const double m = s.robot.mass;
+  const double g = s.body.surface_gravity;
+  const TetherLoadModel statics(TetherLoadModel::Kind::kStatic, s);
+  const TetherLoadModel dynamic(TetherLoadModel::Kind::kDynamic, s);
+
+  // Unequal sharing: the paper's X, robot 1 (top right) fails; the anchors are robots 2
+  // (bottom right), 3 (top left) and 4 (bottom left), in that order. The hub hangs straight
+  // below robot 3, whose tether alone is taut: robot 3 holds its weight and robot 1's, the
+  // others their own.
+  const auto x = statics.anchorLoads(4, 0b0001);
+  ASSERT_EQ(x.size(), 3u);
+  EXPECT_NEAR(x[0], 11.1, kDocTol);
+  EXPECT_NEAR(x[1], 22.3, kDocTol);
+  EXPECT_NEAR(x[2], 11.1, kDocTol);
+  EXPECT_NEAR(4.0 * kW / 3.0, 14.8, kDocTol);  // the shared model's share
+  const dynamics::StaticsSolution eq = dynamics::solveStatics(statics.network(4), 0b1110, m, g);
+  ASSERT_EQ(eq.status, dynamics::StaticsStatus::kConverged);
+  const Eigen::Vector3d hub = eq.nodes[0];
+  EXPECT_NEAR(hub.x(), 0.0, 1e-6);  // robot 3 is at x = 0, z = 1.5
+  EXPECT_LT(hub.z(), 0.0);
+  std::cout << "X, robot 1 failing: anchors 2, 3, 4 hold " << x[0] << ", " << x[1] << ", " << x[2]
+            << " N; hub at (" << hub.x() << ", " << hub.z() << ") m\n";
+
+  // Snatch: two robots of the default grid, robot 1 falls past robot 2 until the two tethers
+  // in series catch it.
+  const auto two_static = statics.anchorLoads(2, 0b01);
+  const auto two_peak = dynamic.anchorLoads(2, 0b01);
+  ASSERT_EQ(two_peak.size(), 1u);
+  EXPECT_NEAR(two_static[0], 22.3, kDocTol);
+  EXPECT_NEAR(two_peak[0], 86.5, kDocTol);
+  std::cout << "two robots, robot 1 failing: anchor " << two_static[0] << " N at rest, "
+            << two_peak[0] << " N at the peak of the catch\n";
+
+  // Hub: undamped, the light hub's peak converges slowly to the massless hub's, the closed form
+  // of one mass dropped 1.5 m + 2 rest lengths onto the two tethers in series (k / 2); the
+  // anchor holds that tension and its own weight.
+  Scenario undamped = s;
+  undamped.tethers.damping = 0.0;
+  const TetherLoadModel u(TetherLoadModel::Kind::kDynamic, undamped);
+  const double w = m * g;
+  const double h = 1.5 + 2.0 * s.tethers.rest_length;
+  const double massless = w + w + std::sqrt(w * w + 2.0 * w * h * s.tethers.stiffness / 2.0);
+  EXPECT_NEAR(massless, 97.7, kDocTol);
+  double previous = std::numeric_limits<double>::infinity();
+  for (const auto& [fraction, doc] : {std::pair{1e-3, 111.4}, std::pair{1e-5, 102.4}}) {
+    dynamics::CatchOptions o;
+    o.hub_mass_fraction = fraction;
+    const dynamics::CatchResult r = dynamics::simulateCatch(u.network(2), 0b01, m, g, o);
+    ASSERT_EQ(r.status, dynamics::CatchStatus::kCaught);
+    EXPECT_NEAR(r.peak_load[1], doc, kDocTol) << "hub fraction " << fraction;
+    EXPECT_LT(r.peak_load[1], previous);
+    EXPECT_GT(r.peak_load[1], massless);
+    previous = r.peak_load[1];
+    std::cout << "undamped, hub of " << fraction << " robot: anchor peak " << r.peak_load[1]
+              << " N (massless hub: " << massless << " N)\n";
+  }
 }
 
 TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
