@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cstddef>
+#include <limits>
 #include <set>
 #include <span>
 #include <string>
@@ -352,36 +354,45 @@ class JsonWriter {
   nlohmann::ordered_json& out_;
 };
 
-/// Flattens the fields of one struct into table rows (key path, value, unit, doc).
+/// Flattens the fields of one struct into table rows (key path, value, unit, doc, and the
+/// values the field's declaration allows).
 template <class Row>
 class TableWriter {
  public:
   TableWriter(std::vector<Row>& rows, std::string prefix)
       : rows_(rows), prefix_(std::move(prefix)) {}
 
-  void number(std::string_view key, double x, const Bounds&, std::string_view unit,
+  void number(std::string_view key, double x, const Bounds& b, std::string_view unit,
               std::string_view doc) {
-    add(key, formatNumber(x), unit, doc);
+    add(key, formatNumber(x), unit, doc, b.describe());
   }
-  void integer(std::string_view key, int x, const IntBounds&, std::string_view doc) {
-    add(key, std::to_string(x), "-", doc);
+  void integer(std::string_view key, int x, const IntBounds& b, std::string_view doc) {
+    // An integer bounded only below reads ">= 1", not "in [1, 2147483647]".
+    const std::string allowed =
+        b.max == std::numeric_limits<int>::max() ? ">= " + std::to_string(b.min) : b.describe();
+    add(key, std::to_string(x), "-", doc, allowed);
   }
   void flag(std::string_view key, bool x, std::string_view doc) {
-    add(key, x ? "true" : "false", "-", doc);
+    add(key, x ? "true" : "false", "-", doc, "true or false");
   }
   void text(std::string_view key, const std::string& x, std::string_view doc) {
-    add(key, x, "-", doc);
+    add(key, x, "-", doc, "-");
   }
-  void interval(std::string_view key, const Interval& x, const Bounds&, std::string_view unit,
+  void interval(std::string_view key, const Interval& x, const Bounds& b, std::string_view unit,
                 std::string_view doc) {
-    add(key, "[" + formatNumber(x.lo) + ", " + formatNumber(x.hi) + "]", unit, doc);
+    add(key, "[" + formatNumber(x.lo) + ", " + formatNumber(x.hi) + "]", unit, doc,
+        "[lo, hi], lo <= hi, each " + b.describe());
   }
   template <class E>
   void choice(std::string_view key, const E& x, std::span<const Choice<E>> names,
               std::string_view doc) {
-    for (const auto& c : names) {
-      if (c.value == x) add(key, std::string(c.name), "-", doc);
+    std::string allowed = "one of: ";
+    std::string value;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      allowed += (i == 0 ? "" : ", ") + std::string(names[i].name);
+      if (names[i].value == x) value = std::string(names[i].name);
     }
+    add(key, value, "-", doc, allowed);
   }
   void points(std::string_view key, const std::vector<Eigen::Vector3d>& x, std::string_view unit,
               std::string_view doc) {
@@ -391,7 +402,7 @@ class TableWriter {
       s +=
           "[" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " + formatNumber(p.z()) + "]";
     }
-    add(key, s + "]", unit, doc);
+    add(key, s + "]", unit, doc, "-");
   }
   void pairs(std::string_view key, const std::vector<std::array<int, 2>>& x, std::string_view doc) {
     std::string s = "[";
@@ -399,7 +410,7 @@ class TableWriter {
       if (s.size() > 1) s += ", ";
       s += "[" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + "]";
     }
-    add(key, s + "]", "-", doc);
+    add(key, s + "]", "-", doc, "-");
   }
   template <class Sub>
   void section(std::string_view key, const Sub& sub, std::string_view) {
@@ -411,8 +422,10 @@ class TableWriter {
   std::string path(std::string_view key) const {
     return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
   }
-  void add(std::string_view key, std::string value, std::string_view unit, std::string_view doc) {
-    rows_.push_back(Row{path(key), std::move(value), std::string(unit), std::string(doc)});
+  void add(std::string_view key, std::string value, std::string_view unit, std::string_view doc,
+           std::string allowed) {
+    rows_.push_back(
+        Row{path(key), std::move(value), std::string(unit), std::string(doc), std::move(allowed)});
   }
 
   std::vector<Row>& rows_;

@@ -50,6 +50,12 @@ check "json round trip identical" cmp -s "$tmp/p1.json" "$tmp/out"
 check "yaml out" run 0 params --yaml --out "$tmp/p.yaml"
 check "yaml fed back" run 0 params --scenario "$tmp/p.yaml" --json
 check "yaml round trip identical" cmp -s "$tmp/p1.json" "$tmp/out"
+check "params markdown" run 0 params --markdown
+check "markdown row: unit, bounds, default" has '| `robot.thruster.isp_s` | s | > 0 | `340.2` |' "$tmp/out"
+check "markdown choice lists its names" has 'one of: uniform, inverse_square' "$tmp/out"
+check "markdown of a scenario" run 0 params --markdown --scenario "$src/examples/phobos-3.yaml"
+check "markdown of a scenario shows its values" has '| `body.name` | - | - | `phobos` |' "$tmp/out"
+check "markdown excludes json" run 2 params --markdown --json
 for f in "$src"/examples/*.yaml; do
   check "example $(basename "$f")" run 0 params --scenario "$f" --json
 done

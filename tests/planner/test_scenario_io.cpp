@@ -190,7 +190,18 @@ TEST(ScenarioIo, TableListsEveryParameterWithItsUnit) {
       found = true;
       EXPECT_EQ(r.unit, "s");
       EXPECT_EQ(r.value, "340.2");
+      EXPECT_EQ(r.allowed, "> 0");  // the declared Bounds::positive()
     }
+    if (r.key == "body.gravity_model") {
+      EXPECT_EQ(r.allowed, "one of: uniform, inverse_square");
+    }
+    if (r.key == "formation.robots") {
+      EXPECT_EQ(r.allowed, "in [2, 8]");
+    }
+    if (r.key == "microspines.friction") {
+      EXPECT_EQ(r.allowed, "[lo, hi], lo <= hi, each in (0, 1]");
+    }
+    EXPECT_FALSE(r.allowed.empty()) << r.key;
     EXPECT_FALSE(r.doc.empty()) << r.key;
   }
   EXPECT_TRUE(found);

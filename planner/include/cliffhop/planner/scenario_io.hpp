@@ -34,6 +34,9 @@ struct ParameterRow {
   std::string value;  ///< value as it would be written in a file
   std::string unit;   ///< unit of the value ("-" for none)
   std::string doc;    ///< what the parameter is
+  /// The values a file may give: "> 0", "in [0, 1]", "one of: a, b", "true or false", or "-"
+  /// where the field declares no range (text, point and index lists).
+  std::string allowed;
 };
 
 /// Every parameter of \p scenario in file order.
