@@ -1,4 +1,4 @@
-# Three robots on Phobos, where g is 0.0057 m/s^2 and a careless hop escapes: gravity is
+# Three robots on Phobos, where g is 0.0058 m/s^2 and a careless hop escapes: gravity is
 # inverse-square (GM, radius) rather than uniform. A realistic HTP/kerosene engine (260 s).
 name: phobos-3
 description: Three robots on a Phobos scarp with a 260 s engine

@@ -4,7 +4,7 @@
 /// with free durations (a burn, a coast, optionally a braking burn), so that the switch from
 /// burn to coast is exact rather than falling between nodes. Exact sparse Jacobians and
 /// Hessians, all in nondimensional units (length by the hop distance, time by
-/// sqrt(distance / g), mass by the take-off mass), since gravity spans 0.0057 to 9.8 m/s^2.
+/// sqrt(distance / g), mass by the take-off mass), since gravity spans 0.0058 to 9.8 m/s^2.
 ///
 /// Per node: position, velocity, mass. Per node of a powered phase: thrust magnitude sigma in
 /// [0, T_max] and the two angles of its direction, u = (cos b sin a, sin b, cos b cos a), whose
