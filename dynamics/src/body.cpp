@@ -16,12 +16,12 @@ namespace {
 //   fact sheet gives at the equator, so R is the equatorial radius 3396.2 km (fact sheet), not
 //   the volumetric mean 3389.5 km (whose GM/R^2 is 3.728, 0.5 % above). GM 42828.37 km^3/s^2
 //   (JPL, fact sheet). GM/R^2 = 3.7132.
-// - Moon: GM 4902.8 km^3/s^2 and volumetric mean radius 1737.4 km (NASA Moon Fact Sheet);
-//   g = GM/R^2 = 1.624 (the fact sheet rounds it to 1.62).
-// - Ceres: GM 62.6284 km^3/s^2 (Dawn gravity field, Park et al. 2016, Nature 537) and mean
-//   radius 469.7 km (NASA Ceres fact sheet); g = GM/R^2 = 0.2839.
-// - Phobos: GM 7.087e-4 km^3/s^2 and mean radius 11.08 km (NASA Mars Satellite Fact Sheet);
-//   g = GM/R^2 = 0.005773.
+// - Moon: GM 4902.8 km^3/s^2 (JPL; the NASA Moon Fact Sheet's 0.00490e6) and volumetric mean
+//   radius 1737.4 km (fact sheet); g = GM/R^2 = 1.624 (the fact sheet rounds it to 1.62).
+// - Ceres: GM 62.6284 km^3/s^2 (IAU/JPL, from Dawn's tracking) and mean radius 469.7 km (Dawn's
+//   shape; NASA gives 62.6 km^3/s^2 and 469.7 km); g = GM/R^2 = 0.2839.
+// - Phobos: GM 7.087e-4 km^3/s^2 (Jacobson 2010, AJ 139, from spacecraft tracking) and mean
+//   radius 11.08 km (Willner et al. 2014, from Mars Express images); g = GM/R^2 = 0.005773.
 // - Earth: GM 398600.4418 km^3/s^2 (IERS/WGS 84) and mean radius 6371.0 km (NASA Earth Fact
 //   Sheet); g = GM/R^2 = 9.820, gravitation without the spin's centrifugal part (standard
 //   gravity, 9.80665, includes it and is the Isp's g0, kStandardGravity).
