@@ -50,6 +50,12 @@ check "json round trip identical" cmp -s "$tmp/p1.json" "$tmp/out"
 check "yaml out" run 0 params --yaml --out "$tmp/p.yaml"
 check "yaml fed back" run 0 params --scenario "$tmp/p.yaml" --json
 check "yaml round trip identical" cmp -s "$tmp/p1.json" "$tmp/out"
+check "params markdown" run 0 params --markdown
+check "markdown row: unit, bounds, default" has '| `robot.thruster.isp_s` | s | > 0 | `340.2` |' "$tmp/out"
+check "markdown choice lists its names" has 'one of: uniform, inverse_square' "$tmp/out"
+check "markdown of a scenario" run 0 params --markdown --scenario "$src/examples/phobos-3.yaml"
+check "markdown of a scenario shows its values" has '| `body.name` | - | - | `phobos` |' "$tmp/out"
+check "markdown excludes json" run 2 params --markdown --json
 for f in "$src"/examples/*.yaml; do
   check "example $(basename "$f")" run 0 params --scenario "$f" --json
 done
@@ -301,7 +307,7 @@ check "terrain same seed same file" run 0 terrain generate --out "$tmp/c2.bt" --
 check "terrain generation is deterministic" cmp -s "$tmp/c.bt" "$tmp/c2.bt"
 check "terrain generate .ot" run 0 terrain generate --out "$tmp/c.ot" --width 4 --height 6 --rating-spines 8
 check "terrain info .ot" run 0 terrain info "$tmp/c.ot" --json
-check "terrain info real scan" run 0 terrain info "$src/../shared/data/octomap-fr079-corridor.bt" --json
+check "terrain info real scan" run 0 terrain info "$src/tests/data/octomap-fr079-corridor.bt" --json
 check "terrain real scan resolution" has '"resolution_m": 0.08' "$tmp/out"
 { echo "# a wall"; for i in $(seq 0 59); do for k in $(seq 0 79); do echo "0.$((i % 10))$i $(( (i * k) % 7 ))e-3 $k.$((i % 10))"; done; done; } >"$tmp/wall.xyz"
 check "terrain import xyz" run 0 terrain import "$tmp/wall.xyz" --out "$tmp/w.bt" --resolution 0.2 --json

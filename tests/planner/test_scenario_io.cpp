@@ -146,7 +146,7 @@ TEST(ScenarioIo, CrossFieldErrorsAreLocated) {
 }
 
 TEST(ScenarioIo, BodyByNameOrMapping) {
-  EXPECT_EQ(parseScenario("body: moon\n").body.surface_gravity, 1.62);
+  EXPECT_EQ(parseScenario("body: moon\n").body.surface_gravity, 1.624);
   EXPECT_EQ(parseScenario("body: Phobos\n").body.name, "phobos");
   const Scenario s = parseScenario("body: {name: phobos, surface_gravity_m_s2: 0.006}\n");
   EXPECT_EQ(s.body.surface_gravity, 0.006);
@@ -190,7 +190,18 @@ TEST(ScenarioIo, TableListsEveryParameterWithItsUnit) {
       found = true;
       EXPECT_EQ(r.unit, "s");
       EXPECT_EQ(r.value, "340.2");
+      EXPECT_EQ(r.allowed, "> 0");  // the declared Bounds::positive()
     }
+    if (r.key == "body.gravity_model") {
+      EXPECT_EQ(r.allowed, "one of: uniform, inverse_square");
+    }
+    if (r.key == "formation.robots") {
+      EXPECT_EQ(r.allowed, "in [2, 8]");
+    }
+    if (r.key == "microspines.friction") {
+      EXPECT_EQ(r.allowed, "[lo, hi], lo <= hi, each in (0, 1]");
+    }
+    EXPECT_FALSE(r.allowed.empty()) << r.key;
     EXPECT_FALSE(r.doc.empty()) << r.key;
   }
   EXPECT_TRUE(found);
