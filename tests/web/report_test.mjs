@@ -26,6 +26,32 @@ const t = checker("report");
 const EXPECTED = ["fig03", "fig04", "eq02", "eq03", "fig08", "fig09", "fig10", "fig11", "fig12", "fig13",
   "fig14", "fig15", "sec5"];
 
+// In the page: the data marks of one chart (Vega's SVG draws mark `name` of type `type` as
+// <g class="mark-<type> role-mark <name>">, one per facet cell; axes, legends, titles and
+// headers have other roles), each with its elements, how many are placed (a finite bounding
+// box, not a point: a bar of value 0 is a flat box, one of NaN height none) and how many drawn
+// (a box of nonzero width and height; for lines and rules, width or height).
+function dataMarksDrawn(chart) {
+  const marks = new Map();
+  for (const g of chart.querySelectorAll("svg g.role-mark")) {
+    const classes = [...g.classList];
+    const type = (classes.find((c) => c.startsWith("mark-")) ?? "mark-?").slice(5);
+    if (type === "group") continue;
+    const name = classes.find((c) => !c.startsWith("mark-") && !c.startsWith("role-")) ?? type;
+    const m = marks.get(name) ?? { name, type, items: 0, placed: 0, drawn: 0 };
+    const thin = type === "line" || type === "rule" || type === "trail";
+    for (const e of g.children) {
+      m.items += 1;
+      const b = e.getBBox();
+      const placed = [b.x, b.y, b.width, b.height].every(Number.isFinite) && (b.width > 0 || b.height > 0);
+      if (placed) m.placed += 1;
+      if (placed && (thin || (b.width > 0 && b.height > 0))) m.drawn += 1;
+    }
+    marks.set(name, m);
+  }
+  return [...marks.values()];
+}
+
 async function main() {
   const dir = join(out, "report");
   rmSync(dir, { recursive: true, force: true });
@@ -77,6 +103,17 @@ async function main() {
       fig.views.forEach((v, i) => {
         t.check(`${fig.label} chart ${i + 1} ("${v.title}") drew its data (${v.marks} marks)`,
           v.marks > 0 && v.svgElements > 10, JSON.stringify(v));
+      });
+      // Each data mark of each chart is drawn, not only present: every SVG element of it is
+      // placed on the page and some have a nonzero size (a bar of NaN height is an element too).
+      const drawn = await page.$$eval(`section#${id} .chart`,
+        (charts, source) => charts.map(new Function(`return ${source}`)()), dataMarksDrawn.toString());
+      drawn.forEach((marks, i) => {
+        for (const m of marks) {
+          t.check(`${fig.label} chart ${i + 1}: its ${m.type} mark ${m.name} places all ${m.items} items and ` +
+            `draws ${m.drawn} with a nonzero size`, m.items > 0 && m.placed === m.items && m.drawn > 0, JSON.stringify(m));
+        }
+        t.check(`${fig.label} chart ${i + 1} has data marks`, marks.length > 0, JSON.stringify(marks));
       });
       const section = await page.$(`section#${id}`);
       const box = section && (await section.boundingBox());

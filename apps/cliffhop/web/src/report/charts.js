@@ -67,16 +67,18 @@ function fig03(fig, d) {
 function fig04(fig, d) {
   const rows = d.reach.filter((r) => r.rise_m !== null);
   return [
-    base("Height of one 5 g hop", {
+    base("Height of one 5 g hop (log scale)", {
       data: { values: rows },
       encoding: {
         x: { field: "body", type: "nominal", sort: { field: "surface_gravity_m_s2", order: "ascending" },
           title: null, axis: { labelAngle: 0 } },
-        y: { field: "rise_m", type: "quantitative", scale: { type: "log" }, title: "rise [m] (log scale)" },
+        y: { field: "rise_m", type: "quantitative", scale: { type: "log" }, title: "rise [m]" },
       },
+      // Points, not bars: the heights span metres to kilometres, and on a log scale a bar's
+      // length would only say how far its base is below the value.
       layer: [
-        { mark: { type: "bar", color: "#b4530f", width: { band: 0.6 } } },
-        { mark: { type: "text", dy: -8 }, encoding: { text: { field: "rise_m", type: "quantitative", format: ".4~r" } } },
+        { mark: { type: "point", shape: "circle", filled: true, size: 140, color: "#b4530f", opacity: 1 } },
+        { mark: { type: "text", dy: -14 }, encoding: { text: { field: "rise_m", type: "quantitative", format: ".4~r" } } },
       ],
     }),
   ];
