@@ -11,6 +11,7 @@ import { spawnSync } from "node:child_process";
 import { mkdirSync, readFileSync, statSync, writeFileSync } from "node:fs";
 import { join, resolve } from "node:path";
 import { checker, fail, openPage, pngPixels, pngStats, TestFailure } from "./lib/browser.mjs";
+import { robotColour } from "../../apps/cliffhop/web/src/palette.js";
 
 const out = resolve(process.argv[2] ?? "replay-test");
 mkdirSync(out, { recursive: true });
@@ -126,7 +127,7 @@ async function main() {
     t.check("and shaded (over 200 colours)", stats.colours > 200, JSON.stringify(stats));
 
     // Each robot is drawn where the page says it is: its colour at its centre on screen.
-    const colours = ["#e6194b", "#3cb44b", "#4363d8", "#f58231"].map((h) => h.match(/[0-9a-f]{2}/gi).map((x) => parseInt(x, 16)));
+    const colours = [0, 1, 2, 3].map((k) => robotColour(k).match(/[0-9a-f]{2}/gi).map((x) => parseInt(x, 16)));
     const screen0 = await page.evaluate(() => [0, 1, 2, 3].map((k) => window.__cliffhopReplay.robotScreen(k)));
     const px = await pngPixels(context, before, screen0.map(([x, y]) => [x, y]));
     px.forEach((p, k) => {

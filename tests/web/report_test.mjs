@@ -1,7 +1,8 @@
 // The report of `cliffhop reproduce` in headless Chromium: the command writes every figure of
 // the paper's list with its CSV, the page is self-contained, every figure's charts render
-// (their data marks are drawn: the page's hook counts them in Vega's scene graph, and the SVG
-// has elements), the comparison table has its rows, and the page is not blank.
+// (the page's hook counts their data marks in Vega's scene graph, and every data mark of every
+// chart is drawn in the SVG with a nonzero size), the robots have the replay's colours, the
+// comparison table has its rows, and the page is not blank.
 //
 //   CLIFFHOP=<build>/apps/cliffhop CLIFFHOP_NODE_MODULES=<build>/web/node_modules \
 //     node tests/web/report_test.mjs OUT_DIR
@@ -12,6 +13,7 @@ import { spawnSync } from "node:child_process";
 import { existsSync, mkdirSync, readFileSync, rmSync } from "node:fs";
 import { join, resolve } from "node:path";
 import { checker, fail, openPage, pngStats, TestFailure } from "./lib/browser.mjs";
+import { robotColour } from "../../apps/cliffhop/web/src/palette.js";
 
 const out = resolve(process.argv[2] ?? "report-test");
 mkdirSync(out, { recursive: true });
@@ -119,6 +121,21 @@ async function main() {
       const box = section && (await section.boundingBox());
       t.check(`${id} section is laid out`, box && box.height > 150, JSON.stringify(box));
     }
+    // Robot k has the colour of the palette the replay draws it in, on every chart that shows it.
+    let robotScales = 0;
+    for (const fig of hook.figures) {
+      fig.views.forEach((v, i) => {
+        for (const [scale, pairs] of Object.entries(v.colours ?? {})) {
+          const robots = pairs.filter(([name]) => /^robot \d+$/.test(name));
+          if (robots.length === 0) continue;
+          robotScales += 1;
+          const wrong = robots.filter(([name, c]) => c.toLowerCase() !== robotColour(Number(name.slice(6)) - 1));
+          t.check(`${fig.label} chart ${i + 1}: the ${scale} of each robot is its colour in the replay`,
+            wrong.length === 0, JSON.stringify(wrong));
+        }
+      });
+    }
+    t.check("the charts of Figs. 9-11 colour the robots (scales found)", robotScales >= 4, String(robotScales));
     t.check("the comparison table has every row", hook.tableRows === summary.table.length && hook.tableRows >= 20,
       `${hook.tableRows} rows in the page, ${summary.table.length} in the summary`);
     const cells = await page.$$eval("#comparison tbody tr", (rows) => rows.map((r) => r.children.length));

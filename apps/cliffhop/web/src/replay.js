@@ -7,7 +7,8 @@
 //   tetherState(), renderInfo(), background.
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { decode } from "./replay/data.js";
-import { ReplayScene, ROBOT_COLOURS, PATH_COLOURS, TETHER_SLACK, TETHER_TAUT, BACKGROUND } from "./replay/scene.js";
+import { ReplayScene, PATH_COLOURS, TETHER_SLACK, TETHER_TAUT, BACKGROUND } from "./replay/scene.js";
+import { robotColour } from "./palette.js";
 
 const $ = (id) => document.getElementById(id);
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 100];
@@ -25,7 +26,7 @@ function escapeText(s) {
 function legend(d) {
   const rows = [];
   d.robots.forEach((_, k) => {
-    rows.push(`<div><span class="sw" style="background:${ROBOT_COLOURS[k % ROBOT_COLOURS.length]}"></span>robot ${k + 1}</div>`);
+    rows.push(`<div><span class="sw" style="background:${robotColour(k)}"></span>robot ${k + 1}</div>`);
   });
   if (d.hub) rows.push(`<div><span class="sw" style="background:#d0d4da;width:8px;height:8px;margin:0 3px"></span>hub</div>`);
   rows.push(`<div><span class="ln" style="background:${TETHER_SLACK}"></span>tether, slack</div>`);

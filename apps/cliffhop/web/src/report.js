@@ -3,7 +3,8 @@
 // table of the paper's values against ours.
 //
 // Test hook: window.__cliffhopReport = { ready, error, figures: [{ id, label, views: [{ title,
-// marks, svgElements }] }], tableRows }, set once every chart has rendered (or one failed).
+// marks, svgElements, colours }] }], tableRows }, set once every chart has rendered (or one
+// failed); colours holds the nominal colour scales as [value, colour] pairs.
 import embed from "vega-embed";
 import { chartsFor, rowsOf } from "./report/charts.js";
 
@@ -35,6 +36,24 @@ function countMarks(view) {
   };
   visit(view.scenegraph().root);
   return n;
+}
+
+// The chart's colour scales of nominal values: { color: [[value, colour], ...], fill: ... }.
+function colourScales(view) {
+  const out = {};
+  for (const name of ["color", "fill"]) {
+    let scale;
+    try {
+      scale = view.scale(name);
+    } catch {
+      continue;
+    }
+    if (!scale || typeof scale.domain !== "function") continue;
+    const domain = scale.domain();
+    if (domain.some((v) => typeof v !== "string")) continue;
+    out[name] = domain.map((v) => [v, String(scale(v))]);
+  }
+  return out;
 }
 
 function paragraph(parent, what, text) {
@@ -74,6 +93,7 @@ async function renderFigure(main, toc, fig) {
       title: typeof spec.title === "string" ? spec.title : spec.title?.text ?? "",
       marks: countMarks(result.view),
       svgElements: div.querySelectorAll("svg path, svg line, svg rect, svg circle, svg text").length,
+      colours: colourScales(result.view),
     });
   }
 }

@@ -3,9 +3,8 @@
 // camera's up is +z.
 import * as THREE from "three";
 import { locate, positionAt, flightAt, thrustAt, pathSegments } from "./data.js";
+import { robotColour } from "../palette.js";
 
-export const ROBOT_COLOURS = ["#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#42d4f4",
-  "#f032e6", "#bfef45"];
 export const PATH_COLOURS = { recovery: "#ffe066", fall: "#ff5252" };
 export const TETHER_SLACK = "#9fb3cf";
 export const TETHER_TAUT = ["#ffd54f", "#ff3d00"];
@@ -225,7 +224,7 @@ export class ReplayScene {
     this.labels = [];
     for (let k = 0; k < n; ++k) {
       const m = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({
-        color: ROBOT_COLOURS[k % ROBOT_COLOURS.length], roughness: 0.45, metalness: 0.15 }));
+        color: robotColour(k), roughness: 0.45, metalness: 0.15 }));
       m.castShadow = true;
       scene.add(m);
       this.robots.push(m);
@@ -270,7 +269,7 @@ export class ReplayScene {
       const col = new Float32Array(segs.length * 6);
       const times = new Float64Array(segs.length);
       const tr = d.robots[k];
-      const own = new THREE.Color(ROBOT_COLOURS[k % ROBOT_COLOURS.length]).lerp(new THREE.Color("#ffffff"), 0.35);
+      const own = new THREE.Color(robotColour(k)).lerp(new THREE.Color("#ffffff"), 0.35);
       const colours = { hop: own, recovery: new THREE.Color(PATH_COLOURS.recovery),
         fall: new THREE.Color(PATH_COLOURS.fall) };
       segs.forEach((s, j) => {

@@ -1,6 +1,7 @@
 // Vega-Lite specifications of the report's charts, one builder per figure id, from the rows
 // that `cliffhop reproduce` embedded (the same numbers as its CSVs; SI units, converted here for
 // the axes where the paper uses others, e.g. micrometres).
+import { CENTRE_COLOUR, robotColour } from "../palette.js";
 
 /** The rows of a dataset embedded column by column ({columns, rows, values}) as objects. */
 export function rowsOf(d) {
@@ -13,11 +14,16 @@ export function rowsOf(d) {
   return out;
 }
 
-// Robots 1-4 and the formation's centre, in the same colours on every chart.
-const ROBOT_COLOURS = {
-  domain: ["robot 1", "robot 2", "robot 3", "robot 4", "centre"],
-  range: ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#444444"],
-};
+// The colour scale of the nodes "robot 1", "robot 2", ... and "centre" in `rows`: robot k in its
+// colour of the palette the replay uses too, on every chart.
+function robotScale(rows, field = "node") {
+  const names = new Set(rows.map((r) => r[field]));
+  const robots = [...names].filter((n) => /^robot \d+$/.test(n))
+    .sort((a, b) => Number(a.slice(6)) - Number(b.slice(6)));
+  const domain = names.has("centre") ? [...robots, "centre"] : robots;
+  return { domain,
+    range: domain.map((n) => (n === "centre" ? CENTRE_COLOUR : robotColour(Number(n.slice(6)) - 1))) };
+}
 
 const base = (title, extra = {}) => ({
   $schema: "https://vega.github.io/schema/vega-lite/v6.json",
@@ -219,7 +225,7 @@ function fig09(fig, d) {
             encoding: {
               x: { field: "x_m", type: "quantitative" },
               y: { field: "z_m", type: "quantitative" },
-              fill: { field: "node", type: "nominal", scale: ROBOT_COLOURS, legend: null },
+              fill: { field: "node", type: "nominal", scale: robotScale(d.positions), legend: null },
               tooltip: [{ field: "node" }, { field: "t_s", format: ".2f" }, { field: "z_m", format: ".3f" }],
             },
           },
@@ -240,7 +246,7 @@ function fig10(fig, d) {
   const enc = (axis, title) => ({
     x: { field: "t_s", type: "quantitative", title: "time [s]" },
     y: { field: axis, type: "quantitative", title },
-    color: { field: "node", type: "nominal", title: null, scale: ROBOT_COLOURS },
+    color: { field: "node", type: "nominal", title: null, scale: robotScale(d.positions) },
     strokeDash: { condition: { test: "datum.node === 'centre'", value: [5, 3] }, value: [1, 0] },
   });
   return [
@@ -263,7 +269,7 @@ function fig11(fig, d) {
         encoding: {
           x: { field: "t_s", type: "quantitative", title: "time [s]" },
           y: { field: "z_m", type: "quantitative", title: "z up the wall [m]" },
-          color: { field: "node", type: "nominal", title: null, scale: ROBOT_COLOURS },
+          color: { field: "node", type: "nominal", title: null, scale: robotScale(d.heights) },
           strokeDash: { condition: { test: "datum.node === 'centre'", value: [5, 3] }, value: [1, 0] },
         },
       },
