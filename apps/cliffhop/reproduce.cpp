@@ -793,8 +793,13 @@ class Reproducer {
                 fmt(slip->lowest_z, 3) + " m; ";
       }
       if (!sim.let_go.empty()) {
-        what += "robot " + std::to_string(sim.let_go.front()) + "'s anchor lets go at " +
+        what += "the snatch reaches the grips' " + fmt(sim.grip_capacity, 3) + " N and robot " +
+                std::to_string(sim.let_go.front()) + "'s anchor lets go at " +
                 fmt(sim.let_go_times.front(), 4) + " s; ";
+      }
+      if (sim.let_go.empty()) {
+        what += "the anchors hold (peak load " + fmt(sim.peak_anchor_load, 3) + " of " +
+                fmt(sim.grip_capacity, 3) + " N); ";
       }
       what += sim.succeeded ? "the climb recovers and succeeds (" + fmt(sim.extra_time, 3) +
                                   " s and " + fmt(sim.extra_propellant * 1000.0, 3) + " g extra)"
@@ -805,24 +810,42 @@ class Reproducer {
                           {"let_go", sim.let_go},
                           {"peak_anchor_load_n", sim.peak_anchor_load},
                           {"extra_time_s", sim.extra_time}});
-      add({"Fig. 11", "Robot 1 fails its 2nd grip, " + c.label, "held, recovers",
-           sim.succeeded ? "held, recovers (+" + fmt(sim.extra_time, 3) + " s)"
-                         : std::string("not held: ") +
-                               (sim.let_go.empty() ? sim.message
-                                                   : "robot " + std::to_string(sim.let_go.front()) +
-                                                         "'s anchor lets go"),
-           sim.succeeded ? "agrees" : "differs",
-           sim.succeeded
-               ? "With tethers this soft and long the top robot falls " +
-                     (slip ? fmt(fall, 3) + " m" : std::string("-")) +
-                     " before it is caught, and the snatch stays within the anchors' " +
-                     fmt(sim.grip_capacity, 3) + " N (peak " + fmt(sim.peak_anchor_load, 3) + " N)."
-               : "A top robot falling from its second hop drops past the others; with these "
-                 "stiffer tethers the snatch (peak " +
-                     fmt(sim.peak_anchor_load, 3) + " N) tears an anchor off a 30-spine grip (" +
-                     fmt(sim.grip_capacity, 3) +
-                     " N). The paper's static model (eq. 9) has no snatch load; its tether "
-                     "constants are not given."});
+      // The row says what the simulation found: held by all three, held after an anchor let
+      // go, or lost.
+      const std::string fell = slip ? fmt(fall, 3) + " m" : std::string("-");
+      const std::string peak = " (peak " + fmt(sim.peak_anchor_load, 3) + " N)";
+      const std::string grip =
+          fmt(sim.grip_capacity, 3) + " N that a " + fmt(kWallSpines, 3) + "-spine grip holds";
+      const std::string no_snatch =
+          " The paper's static model (eq. 9) has no snatch load; its tether constants are not "
+          "given.";
+      std::string ours, diff, why;
+      if (sim.succeeded && sim.let_go.empty()) {
+        ours = "held, recovers (+" + fmt(sim.extra_time, 3) + " s)";
+        diff = "agrees";
+        why = "With these tethers the top robot falls " + fell +
+              " before it is caught, and the snatch stays within the " + grip + peak + ".";
+      } else if (!sim.let_go.empty()) {
+        const std::string who = "robot " + std::to_string(sim.let_go.front()) + "'s anchor";
+        ours =
+            (sim.succeeded ? "recovers (+" + fmt(sim.extra_time, 3) + " s), but " + who + " lets go"
+                           : "not held: " + who + " lets go");
+        diff = "differs";
+        why =
+            "A top robot falling from its second hop drops past the others; with these "
+            "tethers the snatch reaches the " +
+            grip + peak + " and tears " + who + " off at " + fmt(sim.let_go_times.front(), 4) +
+            " s" +
+            (sim.succeeded ? "; the anchors left hold, and the climb recovers and succeeds " +
+                                 fmt(sim.extra_time, 3) + " s late."
+                           : "; the climb fails (" + sim.message + ").") +
+            no_snatch;
+      } else {
+        ours = "not held: " + sim.message;
+        diff = "differs";
+        why = "The climb fails without an anchor letting go." + no_snatch;
+      }
+      add({"Fig. 11", "Robot 1 fails its 2nd grip, " + c.label, "held, recovers", ours, diff, why});
     }
     f.data.push_back(std::move(d));
     f.extra["outcomes"] = outcomes;
