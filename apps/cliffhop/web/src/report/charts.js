@@ -122,7 +122,8 @@ function eq03(fig, d) {
   const rows = d.spine_load.map((r) => ({ ...r, ra_um: r.asperity_radius_m * 1e6, rs_um: `${(r.tip_radius_m * 1e6).toFixed(1)} um` }));
   const [lo, hi] = fig.extra.paper_band_n;
   return [
-    base("Largest load of one spine (eq. 3) and what it holds", {
+    base({ text: "Largest load of one spine (eq. 3) and what it holds",
+      subtitle: "solid: f_max of eq. 3; dashed: the force held; shaded: the paper's 1-2 N" }, {
       layer: [
         {
           data: { values: [{ lo, hi }] },
@@ -134,7 +135,7 @@ function eq03(fig, d) {
           mark: { type: "line", strokeWidth: 2 },
           encoding: {
             x: { field: "ra_um", type: "quantitative", scale: { type: "log" }, title: "asperity radius r_a [um]" },
-            y: { field: "f_max_n", type: "quantitative", scale: { type: "log" }, title: "f_max [N] (the paper's 1-2 N shaded)" },
+            y: { field: "f_max_n", type: "quantitative", scale: { type: "log" }, title: "load of one spine [N]" },
             color: { field: "rs_um", type: "nominal", title: "tip radius r_s" },
           },
         },
