@@ -308,6 +308,16 @@ function monteCarlo(fig, d) {
   ];
 }
 
+// The trade study's normalised characteristics: the column of the dataset (figNN.csv) and its
+// name on the charts.
+const CHARACTERISTICS = {
+  spines_norm: "spines per anchor S (eq. 10), normalised",
+  distance_norm: "distance D (eq. 11), normalised",
+  time_norm: "time T (eq. 12), normalised",
+  area_norm: "area coverage A (eq. 13), normalised",
+  links_norm: "links L (eq. 14), normalised",
+};
+
 function fitness(fig, d) {
   const best = fig.extra.best;
   const rows = d.fitness.map((r) => ({ ...r, best: r.robots === best ? "fittest" : "other" }));
@@ -327,13 +337,14 @@ function fitness(fig, d) {
     }),
     base("The normalised characteristics (1 the fittest)", {
       width: 420,
-      data: { values: d.fitness },
-      transform: [{ fold: ["spines_norm", "distance_norm", "time_norm", "area_norm", "links_norm"], as: ["characteristic", "value"] }],
+      data: { values: d.fitness.flatMap((r) => Object.entries(CHARACTERISTICS)
+        .map(([column, name]) => ({ robots: r.robots, characteristic: name, value: r[column] }))) },
       mark: { type: "line", point: true, strokeWidth: 1.8 },
       encoding: {
         x: { field: "robots", type: "ordinal", title: "robots in the formation N", axis: { labelAngle: 0 } },
         y: { field: "value", type: "quantitative", title: "normalised value" },
-        color: { field: "characteristic", type: "nominal", title: null },
+        color: { field: "characteristic", type: "nominal", title: null,
+          scale: { domain: Object.values(CHARACTERISTICS) }, legend: { labelLimit: 260 } },
       },
     }),
   ];
