@@ -7,6 +7,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -54,6 +55,10 @@ constexpr int kPaperBestOneAtATime = 4;        // Fig. 14
 constexpr int kPaperBestTwoAtOnce = 6;         // Fig. 15
 constexpr double kGaitRounds = 4.0;            // rounds of the gait in Figs. 9-11
 constexpr double kWallSpines = 30.0;           // engaged spines per grip on the flat wall
+// The spine capacities over which the trade study's optimum is traced [N], and the step.
+constexpr double kCapacitySweepFrom = 0.8;
+constexpr double kCapacitySweepTo = 2.0;
+constexpr double kCapacitySweepStep = 0.01;
 
 struct PaperCritical {
   int robots;
@@ -1003,6 +1008,98 @@ class Reproducer {
     f.data.push_back(std::move(d));
     f.extra["best"] = st.best;
     f.extra["lead"] = st.lead;
+
+    // How much the optimum rests on rounding: eq. 10 unrounded, and the spine capacities c over
+    // which each N is the fittest.
+    const double c = s_.microspines.capacity_mean;
+    planner::TradeStudyOptions unrounded = opts;
+    unrounded.spines = planner::SpineCountSource::kFormula;
+    const planner::FormulaStudy raw = planner::runFormulaStudy(s_, unrounded, robots, hop_at_once);
+    const auto intervals = planner::capacityIntervals(
+        s_, opts, robots, hop_at_once, kCapacitySweepFrom, kCapacitySweepTo, kCapacitySweepStep);
+    Dataset cd =
+        dataset("capacity", f.id + "-capacity.csv", {"capacity_from_n", "capacity_to_n", "robots"});
+    Json ivs = Json::array();
+    std::string sweep;
+    const planner::CapacityInterval* own = nullptr;
+    for (const auto& iv : intervals) {
+      cd.rows.push_back(Json::array({iv.from, iv.to, iv.best}));
+      ivs.push_back({{"capacity_from_n", iv.from}, {"capacity_to_n", iv.to}, {"best", iv.best}});
+      sweep += (sweep.empty() ? "" : ", ") + std::string("N = ") + std::to_string(iv.best) +
+               " for c = " + fmt(iv.from, 4) + "-" + fmt(iv.to, 4) + " N";
+      if (c >= iv.from && c <= iv.to && own == nullptr) own = &iv;
+    }
+    f.data.push_back(std::move(cd));
+    f.extra["capacity_n"] = c;
+    f.extra["capacity_intervals"] = ivs;
+    auto bestAt = [&](double x) {
+      for (const auto& iv : intervals) {
+        if (x >= iv.from && x <= iv.to) return iv.best;
+      }
+      return 0;
+    };
+    // The runner-up and the spines of both, unrounded and whole.
+    int runner_up = 0;
+    double runner_fit = -1.0;
+    for (const auto& r : st.rows) {
+      if (r.feasible && r.robots != st.best && r.fitness > runner_fit) {
+        runner_fit = r.fitness;
+        runner_up = r.robots;
+      }
+    }
+    auto spinesOf = [](const planner::FormulaStudy& fs, int n) {
+      for (const auto& r : fs.rows) {
+        if (r.robots == n) return r.raw.spines;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    };
+    std::string rounding;
+    if (runner_up > 0) {
+      const double whole_best = spinesOf(st, st.best), whole_runner = spinesOf(st, runner_up);
+      rounding = "Eq. 10 asks " + fmt(spinesOf(raw, st.best), 3) +
+                 " spines of each anchor for N = " + std::to_string(st.best) + " and " +
+                 fmt(spinesOf(raw, runner_up), 3) +
+                 " for the runner-up N = " + std::to_string(runner_up) +
+                 (whole_best == whole_runner
+                      ? ", both rounded up to " + fmt(whole_best, 3)
+                      : ", rounded up to " + fmt(whole_best, 3) + " and " + fmt(whole_runner, 3)) +
+                 "; unrounded the best is N = " + std::to_string(raw.best) + ". ";
+    }
+    // How much of the sweep each N wins, in how many pieces.
+    std::map<int, std::pair<int, double>> share;  // N -> (intervals, total width [N])
+    for (const auto& iv : intervals) {
+      auto& [pieces, width] = share[iv.best];
+      ++pieces;
+      width += iv.to - iv.from;
+    }
+    std::string shares;
+    for (const auto& [n, sw] : share) {
+      shares += (shares.empty() ? "" : ", ") + std::string("N = ") + std::to_string(n) + " on " +
+                std::to_string(sw.first) + (sw.first == 1 ? " interval" : " intervals") + " (" +
+                fmt(sw.second, 3) + " N)";
+    }
+    const bool whole_sweep = intervals.size() == 1;
+    const std::string swept =
+        "c = " + fmt(kCapacitySweepFrom, 3) + "-" + fmt(kCapacitySweepTo, 3) + " N";
+    const std::string capacity_text =
+        rounding + "The study rerun over spine capacities " + swept + " (eq. 10; the scenario's " +
+        fmt(c, 3) + " N, planner::capacityIntervals): " +
+        (whole_sweep ? "N = " + std::to_string(intervals.front().best) + " throughout."
+                     : shares + ": " + sweep + ".");
+    std::string capacity_why;
+    if (own != nullptr && whole_sweep) {
+      capacity_why = " N = " + std::to_string(own->best) +
+                     " is the best for every spine capacity " + swept + ".";
+    } else if (own != nullptr) {
+      capacity_why =
+          " N = " + std::to_string(own->best) + " is the best only for c = " + fmt(own->from, 4) +
+          "-" + fmt(own->to, 4) + " N (of " + swept + ": " + shares + "); c = " + fmt(c - 0.1, 3) +
+          " N gives N = " + std::to_string(bestAt(c - 0.1)) + ", c = " + fmt(c + 0.1, 3) +
+          " N gives N = " + std::to_string(bestAt(c + 0.1)) +
+          (raw.best != st.best ? ", and eq. 10 unrounded N = " + std::to_string(raw.best)
+                               : std::string()) +
+          ".";
+    }
     std::string why =
         "The paper does not say how it normalises, what M, r and D of eq. 13 are, nor whether "
         "spines are whole; with min-max normalisation, whole spines, only feasible systems in "
@@ -1025,10 +1122,10 @@ class Reproducer {
                  (st.lead > 0 ? " (" + fmt(100.0 * st.lead, 3) + " % ahead of the runner-up)"
                               : std::string(" (tied)")) +
                  (paper_check_.empty() || hop_at_once != 2 ? std::string() : "; " + paper_check_) +
-                 ".";
+                 ". " + capacity_text;
     out_.figures.push_back(std::move(f));
     why += std::string(st.best == paper_best ? "the paper's" : "not the paper's") +
-           "; other choices move them (" + paper_check_ + "; docs/trade-study.md).";
+           "; other choices move them (" + paper_check_ + "; docs/trade-study.md)." + capacity_why;
     add({label,
          std::string("Fittest formation size, ") +
              (hop_at_once == 1 ? "one hopping at a time" : "two hopping at once"),

@@ -594,6 +594,52 @@ std::vector<SensitivityRow> formulaSensitivity(const Scenario& scenario,
   return rows;
 }
 
+std::vector<CapacityInterval> capacityIntervals(const Scenario& scenario,
+                                                const TradeStudyOptions& options,
+                                                std::span<const int> robots, int hop_at_once,
+                                                double from, double to, double step) {
+  if (!(from > 0.0) || !(to > from) || !std::isfinite(to)) {
+    throw InputError("the capacities must satisfy 0 < from < to, got " + formatNumber(from) +
+                         " and " + formatNumber(to),
+                     "capacity_mean_n");
+  }
+  if (!(step > 0.0) || step > to - from) {
+    throw InputError(
+        "the step must be in (0, " + formatNumber(to - from) + "], got " + formatNumber(step),
+        "capacity_mean_n");
+  }
+  Scenario s = scenario;
+  auto bestAt = [&](double c) {
+    s.microspines.capacity_mean = c;
+    return runFormulaStudy(s, options, robots, hop_at_once).best;
+  };
+  const int steps = static_cast<int>(std::ceil((to - from) / step - 1e-9));
+  std::vector<CapacityInterval> out;
+  double prev_c = from;
+  int prev_best = bestAt(from);
+  out.push_back({from, from, prev_best});
+  for (int i = 1; i <= steps; ++i) {
+    const double c = i == steps ? to : from + i * step;
+    const int best = bestAt(c);
+    // Each change in (prev_c, c]: bisect to where the best stops being prev_best, start the
+    // next interval there, and go on from it (more than one change may lie within a step).
+    while (best != prev_best) {
+      double lo = prev_c, hi = c;
+      while (hi - lo > step * 1e-3) {
+        const double mid = 0.5 * (lo + hi);
+        (bestAt(mid) == prev_best ? lo : hi) = mid;
+      }
+      out.back().to = hi;
+      prev_best = hi == c ? best : bestAt(hi);
+      prev_c = hi;
+      out.push_back({hi, hi, prev_best});
+    }
+    out.back().to = c;
+    prev_c = c;
+  }
+  return out;
+}
+
 PaperCheck paperCheck(const Scenario& scenario, const TradeStudyOptions& options) {
   options.validate();
   PaperCheck out;

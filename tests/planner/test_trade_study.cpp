@@ -334,6 +334,57 @@ TEST(TradeStudyFormula, MonteCarloSpinesAreFigures12And13PlusOne) {
   EXPECT_EQ(r.critical[1].spines + 1, *one[2]);
 }
 
+TEST(TradeStudyFormula, CapacityIntervalsAreWhereEachSizeIsFittest) {
+  const Scenario s = defaultScenario();
+  const TradeStudyOptions o;
+  auto bestAt = [&](double c) {
+    Scenario sc = s;
+    sc.microspines.capacity_mean = c;
+    return runFormulaStudy(sc, o, kPaperRobots, 1).best;
+  };
+  const double step = 0.01;
+  const auto iv = capacityIntervals(s, o, kPaperRobots, 1, 0.8, 2.0, step);
+  ASSERT_GE(iv.size(), 3U);
+  // They tile [0.8, 2.0], neighbours differ, and each is what the study gives inside it and
+  // just inside its bounds.
+  EXPECT_EQ(iv.front().from, 0.8);
+  EXPECT_EQ(iv.back().to, 2.0);
+  for (std::size_t i = 0; i < iv.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_LE(iv[i].from, iv[i].to);
+    if (i + 1 < iv.size()) {
+      EXPECT_EQ(iv[i].to, iv[i + 1].from);
+      EXPECT_NE(iv[i].best, iv[i + 1].best);
+    }
+    EXPECT_EQ(bestAt(0.5 * (iv[i].from + iv[i].to)), iv[i].best);
+    if (i > 0) {
+      EXPECT_EQ(bestAt(iv[i].from + step * 2e-3), iv[i].best);
+    }
+    if (i + 1 < iv.size()) {
+      EXPECT_EQ(bestAt(iv[i].to - step * 2e-3), iv[i].best);
+    }
+  }
+  auto intervalOf = [&](double c) {
+    return std::find_if(iv.begin(), iv.end(),
+                        [c](const auto& v) { return c >= v.from && c <= v.to; });
+  };
+  // The paper's 1.5 N gives N = 4; 1.4 and 1.6 N give 5.
+  const auto paper = intervalOf(1.5);
+  ASSERT_NE(paper, iv.end());
+  EXPECT_EQ(paper->best, 4);
+  EXPECT_EQ(intervalOf(1.4)->best, 5);
+  EXPECT_EQ(intervalOf(1.6)->best, 5);
+  // There N = 4 wins from where eq. 10 gives it 10 whole spines, c = 4 m g / (3 x 10), to
+  // where it gives N = 5 9, c = 5 m g / (4 x 9).
+  const double mg = s.robot.mass * s.body.surface_gravity;
+  EXPECT_NEAR(paper->from, 4.0 * mg / 30.0, step * 1e-3);
+  EXPECT_NEAR(paper->to, 5.0 * mg / 36.0, step * 1e-3);
+
+  EXPECT_THROW((void)capacityIntervals(s, o, kPaperRobots, 1, 2.0, 0.8, step), InputError);
+  EXPECT_THROW((void)capacityIntervals(s, o, kPaperRobots, 1, 0.8, 2.0, 0.0), InputError);
+  EXPECT_THROW((void)capacityIntervals(s, o, kPaperRobots, 1, 0.8, 2.0, 5.0), InputError);
+}
+
 TEST(TradeStudyFormula, SensitivityRowsChangeOneChoiceEach) {
   const Scenario s = defaultScenario();
   const std::vector<int> hop = {1, 2};

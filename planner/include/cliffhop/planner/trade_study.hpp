@@ -332,6 +332,27 @@ struct SensitivityRow {
                                                              std::span<const int> robots,
                                                              std::span<const int> hop_at_once);
 
+/// Capacities c of one spine (microspines.capacity_mean_n, eq. 10) over which one N is the
+/// fittest.
+struct CapacityInterval {
+  double from{0.0};  ///< smallest c of the interval [N]
+  double to{0.0};    ///< largest c [N]
+  int best{0};       ///< the fittest N there (0: none)
+};
+
+/// Where the formula optimum moves with the spine capacity c: the study of \p robots with
+/// \p hop_at_once hopping, rerun with the scenario's capacity_mean set to c = from, from + step,
+/// ..., to (the capacity's own bounds are not applied), consecutive capacities with the same best
+/// N merged into one interval and each change of the best located between its two samples by
+/// bisection (to step / 1000). The intervals cover [from, to] in increasing c, each bound
+/// where the best changes shared by its neighbours. With spines = montecarlo every capacity
+/// runs its Monte Carlo. Throws InputError unless 0 < from < to and 0 < step <= to - from.
+[[nodiscard]] std::vector<CapacityInterval> capacityIntervals(const Scenario& scenario,
+                                                              const TradeStudyOptions& options,
+                                                              std::span<const int> robots,
+                                                              int hop_at_once, double from,
+                                                              double to, double step);
+
 /// Which combinations of the discrete choices give the paper's optima (N = 4 with one hop at a
 /// time, N = 6 with two) over N = 2–8, at the options' r, D_sep, d and accounting.
 struct PaperCheck {

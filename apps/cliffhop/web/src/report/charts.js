@@ -347,7 +347,39 @@ function fitness(fig, d) {
           scale: { domain: Object.values(CHARACTERISTICS) }, legend: { labelLimit: 260 } },
       },
     }),
+    ...(d.capacity ? [capacityChart(fig, d)] : []),
   ];
+}
+
+// The fittest N over the capacities c of one spine that the study was rerun with.
+function capacityChart(fig, d) {
+  const c = fig.extra.capacity_n;
+  const from = Math.min(...d.capacity.map((r) => r.capacity_from_n));
+  const to = Math.max(...d.capacity.map((r) => r.capacity_to_n));
+  return base({ text: "The fittest N against the capacity of one spine (eq. 10)",
+    subtitle: `dashed: the scenario's c = ${c} N` }, {
+    width: 420,
+    height: 150,
+    layer: [
+      {
+        data: { values: d.capacity },
+        mark: { type: "rule", strokeWidth: 8, color: "#b4530f" },
+        encoding: {
+          x: { field: "capacity_from_n", type: "quantitative", title: "capacity of one spine c [N]",
+            scale: { domain: [from, to], nice: false } },
+          x2: { field: "capacity_to_n" },
+          y: { field: "robots", type: "ordinal", title: "fittest N", sort: "descending" },
+          tooltip: [{ field: "robots", title: "N" }, { field: "capacity_from_n", title: "from [N]", format: ".4f" },
+            { field: "capacity_to_n", title: "to [N]", format: ".4f" }],
+        },
+      },
+      {
+        data: { values: [{ c }] },
+        mark: { type: "rule", strokeDash: [4, 3], strokeWidth: 1.5, color: "#1f77b4" },
+        encoding: { x: { field: "c", type: "quantitative" } },
+      },
+    ],
+  });
 }
 
 function sec5(fig, d) {
