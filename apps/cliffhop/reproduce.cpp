@@ -1096,7 +1096,7 @@ class Reproducer {
           "-" + fmt(own->to, 4) + " N (of " + swept + ": " + shares + "); c = " + fmt(c - 0.1, 3) +
           " N gives N = " + std::to_string(bestAt(c - 0.1)) + ", c = " + fmt(c + 0.1, 3) +
           " N gives N = " + std::to_string(bestAt(c + 0.1)) +
-          (raw.best != st.best ? ", and eq. 10 unrounded N = " + std::to_string(raw.best)
+          (raw.best != st.best ? ", and eq. 10 unrounded gives N = " + std::to_string(raw.best)
                                : std::string()) +
           ".";
     }
