@@ -828,23 +828,29 @@ class Reproducer {
       if (sim.succeeded && sim.let_go.empty()) {
         ours = "held, recovers (+" + fmt(sim.extra_time, 3) + " s)";
         diff = "agrees";
-        why = "With these tethers the top robot falls " + fell +
-              " before it is caught, and the snatch stays within the " + grip + peak + ".";
+        why = "With these tethers the top robot falls " + fell;
+        why += " before it is caught, and the snatch stays within the ";
+        why += grip;
+        why += peak;
+        why += ".";
       } else if (!sim.let_go.empty()) {
         const std::string who = "robot " + std::to_string(sim.let_go.front()) + "'s anchor";
-        ours =
-            (sim.succeeded ? "recovers (+" + fmt(sim.extra_time, 3) + " s), but " + who + " lets go"
-                           : "not held: " + who + " lets go");
+        ours = sim.succeeded ? "recovers (+" + fmt(sim.extra_time, 3) + " s), but " : "not held: ";
+        ours += who;
+        ours += " lets go";
         diff = "differs";
         why =
             "A top robot falling from its second hop drops past the others; with these "
-            "tethers the snatch reaches the " +
-            grip + peak + " and tears " + who + " off at " + fmt(sim.let_go_times.front(), 4) +
-            " s" +
-            (sim.succeeded ? "; the anchors left hold, and the climb recovers and succeeds " +
-                                 fmt(sim.extra_time, 3) + " s late."
-                           : "; the climb fails (" + sim.message + ").") +
-            no_snatch;
+            "tethers the snatch reaches the ";
+        why += grip;
+        why += peak;
+        why += " and tears ";
+        why += who;
+        why += " off at " + fmt(sim.let_go_times.front(), 4) + " s";
+        why += sim.succeeded ? "; the anchors left hold, and the climb recovers and succeeds " +
+                                   fmt(sim.extra_time, 3) + " s late."
+                             : "; the climb fails (" + sim.message + ").";
+        why += no_snatch;
       } else {
         ours = "not held: " + sim.message;
         diff = "differs";
