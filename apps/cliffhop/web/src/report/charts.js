@@ -1,6 +1,7 @@
 // Vega-Lite specifications of the report's charts, one builder per figure id, from the rows
 // that `cliffhop reproduce` embedded (the same numbers as its CSVs; SI units, converted here for
 // the axes where the paper uses others, e.g. micrometres).
+import { CENTRE_COLOUR, robotColour } from "../palette.js";
 
 /** The rows of a dataset embedded column by column ({columns, rows, values}) as objects. */
 export function rowsOf(d) {
@@ -13,11 +14,16 @@ export function rowsOf(d) {
   return out;
 }
 
-// Robots 1-4 and the formation's centre, in the same colours on every chart.
-const ROBOT_COLOURS = {
-  domain: ["robot 1", "robot 2", "robot 3", "robot 4", "centre"],
-  range: ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#444444"],
-};
+// The colour scale of the nodes "robot 1", "robot 2", ... and "centre" in `rows`: robot k in its
+// colour of the palette the replay uses too, on every chart.
+function robotScale(rows, field = "node") {
+  const names = new Set(rows.map((r) => r[field]));
+  const robots = [...names].filter((n) => /^robot \d+$/.test(n))
+    .sort((a, b) => Number(a.slice(6)) - Number(b.slice(6)));
+  const domain = names.has("centre") ? [...robots, "centre"] : robots;
+  return { domain,
+    range: domain.map((n) => (n === "centre" ? CENTRE_COLOUR : robotColour(Number(n.slice(6)) - 1))) };
+}
 
 const base = (title, extra = {}) => ({
   $schema: "https://vega.github.io/schema/vega-lite/v6.json",
@@ -67,16 +73,18 @@ function fig03(fig, d) {
 function fig04(fig, d) {
   const rows = d.reach.filter((r) => r.rise_m !== null);
   return [
-    base("Height of one 5 g hop", {
+    base("Height of one 5 g hop (log scale)", {
       data: { values: rows },
       encoding: {
         x: { field: "body", type: "nominal", sort: { field: "surface_gravity_m_s2", order: "ascending" },
           title: null, axis: { labelAngle: 0 } },
-        y: { field: "rise_m", type: "quantitative", scale: { type: "log" }, title: "rise [m] (log scale)" },
+        y: { field: "rise_m", type: "quantitative", scale: { type: "log" }, title: "rise [m]" },
       },
+      // Points, not bars: the heights span metres to kilometres, and on a log scale a bar's
+      // length would only say how far its base is below the value.
       layer: [
-        { mark: { type: "bar", color: "#b4530f", width: { band: 0.6 } } },
-        { mark: { type: "text", dy: -8 }, encoding: { text: { field: "rise_m", type: "quantitative", format: ".4~r" } } },
+        { mark: { type: "point", shape: "circle", filled: true, size: 140, color: "#b4530f", opacity: 1 } },
+        { mark: { type: "text", dy: -14 }, encoding: { text: { field: "rise_m", type: "quantitative", format: ".4~r" } } },
       ],
     }),
   ];
@@ -114,7 +122,8 @@ function eq03(fig, d) {
   const rows = d.spine_load.map((r) => ({ ...r, ra_um: r.asperity_radius_m * 1e6, rs_um: `${(r.tip_radius_m * 1e6).toFixed(1)} um` }));
   const [lo, hi] = fig.extra.paper_band_n;
   return [
-    base("Largest load of one spine (eq. 3) and what it holds", {
+    base({ text: "Largest load of one spine (eq. 3) and what it holds",
+      subtitle: "solid: f_max of eq. 3; dashed: the force held; shaded: the paper's 1-2 N" }, {
       layer: [
         {
           data: { values: [{ lo, hi }] },
@@ -126,7 +135,7 @@ function eq03(fig, d) {
           mark: { type: "line", strokeWidth: 2 },
           encoding: {
             x: { field: "ra_um", type: "quantitative", scale: { type: "log" }, title: "asperity radius r_a [um]" },
-            y: { field: "f_max_n", type: "quantitative", scale: { type: "log" }, title: "f_max [N] (the paper's 1-2 N shaded)" },
+            y: { field: "f_max_n", type: "quantitative", scale: { type: "log" }, title: "load of one spine [N]" },
             color: { field: "rs_um", type: "nominal", title: "tip radius r_s" },
           },
         },
@@ -217,7 +226,7 @@ function fig09(fig, d) {
             encoding: {
               x: { field: "x_m", type: "quantitative" },
               y: { field: "z_m", type: "quantitative" },
-              fill: { field: "node", type: "nominal", scale: ROBOT_COLOURS, legend: null },
+              fill: { field: "node", type: "nominal", scale: robotScale(d.positions), legend: null },
               tooltip: [{ field: "node" }, { field: "t_s", format: ".2f" }, { field: "z_m", format: ".3f" }],
             },
           },
@@ -238,7 +247,7 @@ function fig10(fig, d) {
   const enc = (axis, title) => ({
     x: { field: "t_s", type: "quantitative", title: "time [s]" },
     y: { field: axis, type: "quantitative", title },
-    color: { field: "node", type: "nominal", title: null, scale: ROBOT_COLOURS },
+    color: { field: "node", type: "nominal", title: null, scale: robotScale(d.positions) },
     strokeDash: { condition: { test: "datum.node === 'centre'", value: [5, 3] }, value: [1, 0] },
   });
   return [
@@ -261,7 +270,7 @@ function fig11(fig, d) {
         encoding: {
           x: { field: "t_s", type: "quantitative", title: "time [s]" },
           y: { field: "z_m", type: "quantitative", title: "z up the wall [m]" },
-          color: { field: "node", type: "nominal", title: null, scale: ROBOT_COLOURS },
+          color: { field: "node", type: "nominal", title: null, scale: robotScale(d.heights) },
           strokeDash: { condition: { test: "datum.node === 'centre'", value: [5, 3] }, value: [1, 0] },
         },
       },
@@ -299,6 +308,16 @@ function monteCarlo(fig, d) {
   ];
 }
 
+// The trade study's normalised characteristics: the column of the dataset (figNN.csv) and its
+// name on the charts.
+const CHARACTERISTICS = {
+  spines_norm: "spines per anchor S (eq. 10), normalised",
+  distance_norm: "distance D (eq. 11), normalised",
+  time_norm: "time T (eq. 12), normalised",
+  area_norm: "area coverage A (eq. 13), normalised",
+  links_norm: "links L (eq. 14), normalised",
+};
+
 function fitness(fig, d) {
   const best = fig.extra.best;
   const rows = d.fitness.map((r) => ({ ...r, best: r.robots === best ? "fittest" : "other" }));
@@ -318,16 +337,49 @@ function fitness(fig, d) {
     }),
     base("The normalised characteristics (1 the fittest)", {
       width: 420,
-      data: { values: d.fitness },
-      transform: [{ fold: ["spines_norm", "distance_norm", "time_norm", "area_norm", "links_norm"], as: ["characteristic", "value"] }],
+      data: { values: d.fitness.flatMap((r) => Object.entries(CHARACTERISTICS)
+        .map(([column, name]) => ({ robots: r.robots, characteristic: name, value: r[column] }))) },
       mark: { type: "line", point: true, strokeWidth: 1.8 },
       encoding: {
         x: { field: "robots", type: "ordinal", title: "robots in the formation N", axis: { labelAngle: 0 } },
         y: { field: "value", type: "quantitative", title: "normalised value" },
-        color: { field: "characteristic", type: "nominal", title: null },
+        color: { field: "characteristic", type: "nominal", title: null,
+          scale: { domain: Object.values(CHARACTERISTICS) }, legend: { labelLimit: 260 } },
       },
     }),
+    ...(d.capacity ? [capacityChart(fig, d)] : []),
   ];
+}
+
+// The fittest N over the capacities c of one spine that the study was rerun with.
+function capacityChart(fig, d) {
+  const c = fig.extra.capacity_n;
+  const from = Math.min(...d.capacity.map((r) => r.capacity_from_n));
+  const to = Math.max(...d.capacity.map((r) => r.capacity_to_n));
+  return base({ text: "The fittest N against the capacity of one spine (eq. 10)",
+    subtitle: `dashed: the scenario's c = ${c} N` }, {
+    width: 420,
+    height: 150,
+    layer: [
+      {
+        data: { values: d.capacity },
+        mark: { type: "rule", strokeWidth: 8, color: "#b4530f" },
+        encoding: {
+          x: { field: "capacity_from_n", type: "quantitative", title: "capacity of one spine c [N]",
+            scale: { domain: [from, to], nice: false } },
+          x2: { field: "capacity_to_n" },
+          y: { field: "robots", type: "ordinal", title: "fittest N", sort: "descending" },
+          tooltip: [{ field: "robots", title: "N" }, { field: "capacity_from_n", title: "from [N]", format: ".4f" },
+            { field: "capacity_to_n", title: "to [N]", format: ".4f" }],
+        },
+      },
+      {
+        data: { values: [{ c }] },
+        mark: { type: "rule", strokeDash: [4, 3], strokeWidth: 1.5, color: "#1f77b4" },
+        encoding: { x: { field: "c", type: "quantitative" } },
+      },
+    ],
+  });
 }
 
 function sec5(fig, d) {
