@@ -1009,9 +1009,9 @@ class Reproducer {
     // How much the optimum rests on rounding: eq. 10 unrounded, and the spine capacities c over
     // which each N is the fittest.
     const double c = s_.microspines.capacity_mean;
-    planner::TradeStudyOptions unrounded = opts;
-    unrounded.spines = planner::SpineCountSource::kFormula;
-    const planner::FormulaStudy raw = planner::runFormulaStudy(s_, unrounded, robots, hop_at_once);
+    analysis::TradeStudyOptions unrounded = opts;
+    unrounded.spines = analysis::SpineCountSource::kFormula;
+    const analysis::FormulaStudy raw = analysis::runFormulaStudy(s_, unrounded, robots, hop_at_once);
     const auto intervals = analysis::capacityIntervals(
         s_, opts, robots, hop_at_once, kCapacitySweepFrom, kCapacitySweepTo, kCapacitySweepStep);
     Dataset cd =
@@ -1044,7 +1044,7 @@ class Reproducer {
         runner_up = r.robots;
       }
     }
-    auto spinesOf = [](const planner::FormulaStudy& fs, int n) {
+    auto spinesOf = [](const analysis::FormulaStudy& fs, int n) {
       for (const auto& r : fs.rows) {
         if (r.robots == n) return r.raw.spines;
       }

@@ -106,7 +106,7 @@ TEST(TetherLoadModel, AnchorsOfTheXCarryUnequalLoads) {
 // --gtest_filter=TetherLoadModel.TheLoadsFormationFailureMdQuotes).
 TEST(TetherLoadModel, TheLoadsFormationFailureMdQuotes) {
   constexpr double kDocTol = 0.1;  // N
-  const Scenario s = defaultScenario();
+  const planner::Scenario s = planner::defaultScenario();
   const double m = s.robot.mass;
   const double g = s.body.surface_gravity;
   const TetherLoadModel statics(TetherLoadModel::Kind::kStatic, s);
@@ -143,7 +143,7 @@ TEST(TetherLoadModel, TheLoadsFormationFailureMdQuotes) {
   // Hub: undamped, the light hub's peak converges slowly to the massless hub's, the closed form
   // of one mass dropped 1.5 m + 2 rest lengths onto the two tethers in series (k / 2); the
   // anchor holds that tension and its own weight.
-  Scenario undamped = s;
+  planner::Scenario undamped = s;
   undamped.tethers.damping = 0.0;
   const TetherLoadModel u(TetherLoadModel::Kind::kDynamic, undamped);
   const double w = m * g;
