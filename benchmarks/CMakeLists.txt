@@ -33,7 +33,7 @@ endif()
 # The main job's 60 s target (plan, optimise and validate 254 m on the default cliff): one run
 # of 30-60 s, not a Google Benchmark (benchmarks/run runs it once).
 add_executable(climb_cliff climb_cliff.cpp)
-target_link_libraries(climb_cliff PRIVATE cliffhop::simulation nlohmann_json::nlohmann_json
+target_link_libraries(climb_cliff PRIVATE cliffhop::cliffhop nlohmann_json::nlohmann_json
   cliffhop::build_flags)
 
 # benchmarks/run's table on a few tiny real runs (benchmarks/test_table.sh): its sections, rows

@@ -22,12 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cliffhop/cliffhop.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/stance_search.hpp"
-#include "cliffhop/planner/terrain_sites.hpp"
-#include "cliffhop/simulation/climb_simulation.hpp"
-#include "cliffhop/terrain/cliff.hpp"
 
 namespace {
 
@@ -73,29 +69,23 @@ Run run(const planner::Scenario& s, double goal, int seed) {
   const Clock total;
 
   Clock t;
-  terrain::CliffParams cp;  // the default cliff: 20 m x 300 m
+  TerrainSpec cp;  // the default cliff: 20 m x 300 m
   cp.seed = seed;
-  auto cliff = std::make_shared<const terrain::Terrain>(terrain::generateCliff(cp, s.microspines));
-  const planner::TerrainSites sites(cliff, s.robot.mass, s.robot.radius(), s.body.surface_gravity);
-  phases.push_back(phase("cliff", t, std::to_string(sites.size()) + " sites"));
+  const Terrain cliff = Terrain::generate(cp, s.microspines);
+  phases.push_back(phase("cliff", t, std::to_string(cliff.cliff()->sites().size()) + " sites"));
 
   t = Clock{};
-  dynamics::HopLimits limits;
-  limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
-  const planner::HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
+  ClimbPlanner planner(s, cliff);
+  const planner::HopCostModel& table = planner.hopCosts();
   phases.push_back(phase("hop table", t,
                          std::to_string(table.feasibleEntries()) + " of " +
                              std::to_string(table.entries()) + " entries"));
 
   t = Clock{};
-  std::string why;
-  const auto start = planner::startStance(s, sites, 0.35, why);
-  planner::PlanResult plan;
-  if (start.empty()) {
-    plan.reason = "no start stance: " + why;
-  } else {
-    plan = planner::planClimb(s, sites, table, start, goal, planner::SearchOptions{}, "propellant");
-  }
+  PlanRequest request;
+  request.planner = PlannerKind::stance_search;
+  request.goal_height_m = goal;
+  const PlanResult plan = planner.plan(request);
   std::size_t shot = 0;
   for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
   phases.push_back(phase("plan", t,
@@ -105,12 +95,11 @@ Run run(const planner::Scenario& s, double goal, int seed) {
                                        : "not solved: " + plan.reason));
 
   t = Clock{};
-  simulation::SimulationResult sim;
+  SimulationResult sim;
   if (plan.solved()) {
-    simulation::SimulationOptions so;
-    so.sites = &sites;
+    SimulationOptions so;
     so.sample_interval = 0.0;
-    sim = simulation::simulateClimb(plan.plan, so);
+    sim = simulate(s, cliff, plan.plan, so);
   }
   phases.push_back(
       phase("simulation", t,

@@ -36,6 +36,16 @@ ClimbPlanner::~ClimbPlanner() = default;
 ClimbPlanner::ClimbPlanner(ClimbPlanner&&) noexcept = default;
 ClimbPlanner& ClimbPlanner::operator=(ClimbPlanner&&) noexcept = default;
 
+const planner::HopCostModel& ClimbPlanner::hopCosts() {
+  if (!table_) {
+    dynamics::HopLimits limits;
+    limits.touchdown_speed_max = scenario_.microspines.touchdown_speed_max;
+    table_ = std::make_unique<planner::HopCostModel>(
+        scenario_.robot, dynamics::GravityField::of(scenario_.body), limits);
+  }
+  return *table_;
+}
+
 PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progress) {
   asked.validate(scenario_.formation.robots);
   PlanRequest request = asked;
@@ -64,12 +74,6 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     so.horizon = request.horizon_m;
     so.heuristic_weight = request.heuristic_weight;
     so.objective = weightsOf(request);
-    if (!table_) {
-      dynamics::HopLimits limits;
-      limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
-      table_ = std::make_unique<planner::HopCostModel>(s.robot, dynamics::GravityField::of(s.body),
-                                                       limits);
-    }
     std::string why;
     const auto start = planner::startStance(s, *sites, request.site_radius_m, why);
     if (start.empty()) {
@@ -80,7 +84,7 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
       r.plan.goal_height = request.goal_height_m;
     } else {
       // Every hop solved exactly; one that cannot be is planned round.
-      r = planner::planClimb(s, *sites, *table_, start, request.goal_height_m, so,
+      r = planner::planClimb(s, *sites, hopCosts(), start, request.goal_height_m, so,
                              request.objectiveName());
     }
   }

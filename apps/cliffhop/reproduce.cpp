@@ -16,6 +16,7 @@
 #include "cliffhop/analysis/montecarlo.hpp"
 #include "cliffhop/analysis/tether_load_model.hpp"
 #include "cliffhop/analysis/trade_study.hpp"
+#include "cliffhop/cliffhop.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
@@ -30,7 +31,6 @@
 #include "cliffhop/dynamics/vertical_reach.hpp"
 #include "cliffhop/planner/exact_hop.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/simulation/climb_simulation.hpp"
 #include "cliffhop/terrain/microspine_model.hpp"
 #include "cliffhop/terrain/wm_surface.hpp"
@@ -108,21 +108,16 @@ Dataset dataset(std::string name, std::string file, std::vector<std::string> col
   return d;
 }
 
-// The paper's flat wall as `cliffhop plan` builds it for the fixed gait: sites every 1 cm
-// around the formation up to 5 m above the goal, each holding kWallSpines engaged spines.
-std::unique_ptr<planner::SiteSource> flatWall(const planner::Scenario& s, double goal_height) {
-  return std::make_unique<planner::FlatWallSites>(
-      planner::flatWallFor(s, kWallSpines, goal_height + 5.0, 0.01));
-}
-
-/// The paper's gait planned to \p goal_height on the flat wall (as `cliffhop plan` does).
+/// The paper's gait planned to \p goal_height on the paper's flat wall, each grip holding
+/// kWallSpines engaged spines (as `cliffhop plan` does).
 planner::Plan planGait(const planner::Scenario& s, double goal_height) {
-  const auto sites = flatWall(s, goal_height);
-  planner::FixedGaitOptions gait;
-  gait.hop_rise = kPaperHopRise;
-  planner::PlanResult r = planner::planFixedGait(s, *sites, goal_height, gait);
+  ClimbPlanner planner(s, Terrain::flatWall(kWallSpines));
+  PlanRequest request;
+  request.planner = PlannerKind::fixed_gait;
+  request.goal_height_m = goal_height;
+  request.hop_rise_m = kPaperHopRise;
+  const PlanResult r = planner.plan(request);
   if (!r.solved()) throw std::runtime_error("the paper's gait could not be planned: " + r.reason);
-  r.plan.wall_spines = kWallSpines;
   return r.plan;
 }
 
@@ -1011,7 +1006,8 @@ class Reproducer {
     const double c = s_.microspines.capacity_mean;
     analysis::TradeStudyOptions unrounded = opts;
     unrounded.spines = analysis::SpineCountSource::kFormula;
-    const analysis::FormulaStudy raw = analysis::runFormulaStudy(s_, unrounded, robots, hop_at_once);
+    const analysis::FormulaStudy raw =
+        analysis::runFormulaStudy(s_, unrounded, robots, hop_at_once);
     const auto intervals = analysis::capacityIntervals(
         s_, opts, robots, hop_at_once, kCapacitySweepFrom, kCapacitySweepTo, kCapacitySweepStep);
     Dataset cd =

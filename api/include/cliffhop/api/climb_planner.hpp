@@ -44,6 +44,11 @@ class ClimbPlanner {
   /// The request of the scenario's `plan:` section (its defaults when the file has none).
   [[nodiscard]] PlanResult plan() { return plan(scenario_.plan); }
 
+  /// The hop cost table the search ranks hops by (propellant and time of a hop by rise, across
+  /// and mass, NLopt's shooting), tabulated now if it is not yet: a second or two that the
+  /// first search would otherwise spend.
+  [[nodiscard]] const planner::HopCostModel& hopCosts();
+
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const Terrain& terrain() const { return terrain_; }
 
