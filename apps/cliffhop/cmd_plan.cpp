@@ -2,6 +2,8 @@
 // checked, and write the plan for `cliffhop simulate`.
 
 #include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -15,26 +17,177 @@
 
 namespace cliffhop::app {
 
-Runner addPlanCommand(CLI::App& app) {
-  struct Options {
-    CommonOptions common;
-    double goal_height{10.0};
-    std::string planner{"auto"};
-    std::string objective{"propellant"};
-    int hop_at_once{1};
-    double hop_rise{1.27};
-    double wall_spines{30.0};
-    double wall_height{0.0};
-    bool dynamic_catch{false};
-    std::string out;
-    std::string terrain;
-    double site_radius{0.35};
-    std::vector<double> weights;
-    double time_limit{0.0};
-    double horizon{4.0};
-    double heuristic_weight{3.0};
+namespace {
+
+struct PlanOptions {
+  CommonOptions common;
+  double goal_height{10.0};
+  std::string planner{"auto"};
+  std::string objective{"propellant"};
+  int hop_at_once{1};
+  double hop_rise{1.27};
+  double wall_spines{30.0};
+  double wall_height{0.0};
+  bool dynamic_catch{false};
+  std::string out;
+  std::string terrain;
+  double site_radius{0.35};
+  std::vector<double> weights;
+  double time_limit{0.0};
+  double horizon{4.0};
+  double heuristic_weight{3.0};
+};
+
+// The request: the scenario's `plan:` section, each field a flag gave overridden by it.
+planner::PlanRequest requestFrom(const PlanOptions& o, const CLI::App& sub,
+                                 planner::PlanRequest req) {
+  const auto given = [&](const char* flag) { return sub.count(flag) > 0; };
+  if (given("--goal-height")) req.goal_height_m = o.goal_height;
+  if (given("--planner")) {
+    for (const auto& c : planner::kPlannerKindNames) {
+      if (c.name == o.planner) req.planner = c.value;
+    }
+  }
+  if (given("--objective")) {
+    for (const auto& c : planner::kPlanObjectiveNames) {
+      if (c.name == o.objective) req.objective = c.value;
+    }
+  }
+  if (given("--weights")) {
+    if (req.objective != planner::PlanObjective::weighted) {
+      throw InputError(
+          "--weights needs --objective weighted, got --objective " + req.objectiveName(),
+          "--weights");
+    }
+    req.weight_propellant_per_kg = o.weights[0];
+    req.weight_time_per_s = o.weights[1];
+    req.weight_risk = o.weights[2];
+  } else if (given("--objective") && req.objective == planner::PlanObjective::weighted) {
+    throw InputError("--objective weighted needs --weights P,T,R (three numbers)", "--weights");
+  }
+  if (given("--hop-at-once")) req.hop_at_once = o.hop_at_once;
+  if (given("--hop-rise")) req.hop_rise_m = o.hop_rise;
+  if (given("--site-radius")) req.site_radius_m = o.site_radius;
+  if (given("--time-limit")) req.time_limit_s = o.time_limit;
+  if (given("--horizon")) req.horizon_m = o.horizon;
+  if (given("--heuristic-weight")) req.heuristic_weight = o.heuristic_weight;
+  if (given("--dynamic-catch")) req.dynamic_catch = o.dynamic_catch;
+  return req;
+}
+
+// A field of the request or the terrain named by the flag that gave its value.
+InputError asFlag(const InputError& e, const CLI::App& sub) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"plan.goal_height_m", "--goal-height"},
+      {"plan.hop_at_once", "--hop-at-once"},
+      {"plan.hop_rise_m", "--hop-rise"},
+      {"plan.site_radius_m", "--site-radius"},
+      {"plan.time_limit_s", "--time-limit"},
+      {"plan.horizon_m", "--horizon"},
+      {"plan.heuristic_weight", "--heuristic-weight"},
+      {"plan.weight_propellant_per_kg", "--weights"},
+      {"plan.weight_time_per_s", "--weights"},
+      {"plan.weight_risk", "--weights"},
+      {"terrain.spines_per_grip", "--wall-spines"},
+      {"terrain.top_m", "--wall-height"},
   };
-  auto o = std::make_shared<Options>();
+  for (const auto& [field, flag] : kFlags) {
+    if (e.key() == field && e.file().empty() && sub.count(flag) > 0) {
+      return InputError(e.detail(), flag);
+    }
+  }
+  return e;
+}
+
+// How the hops of a terrain plan fly alone in the 6-DOF model: the wheels' verdict.
+struct Flown {
+  static constexpr double kTolerance = 0.05;  // [m]
+  std::size_t hops{0};                        // hops flown alone
+  std::size_t off{0};                         // of them landing more than kTolerance off
+  std::size_t off_shooting{0};                // of those, made by the shooting
+  double worst{0.0};                          // [m]
+};
+
+Flown flownOf(const planner::Plan& plan) {
+  Flown f;
+  for (const planner::PlannedHop& h : plan.hops) {
+    if (!h.flown_miss) continue;
+    ++f.hops;
+    f.worst = std::max(f.worst, *h.flown_miss);
+    if (*h.flown_miss > Flown::kTolerance) {
+      ++f.off;
+      if (h.solver != "ipopt") ++f.off_shooting;
+    }
+  }
+  return f;
+}
+
+void printJsonSummary(const planner::PlanResult& r, const nlohmann::ordered_json& pj,
+                      double seconds, const std::string& out) {
+  const Flown flown = flownOf(r.plan);
+  nlohmann::ordered_json j;
+  j["succeeded"] = r.solved();
+  j["status"] = choiceName(planner::kPlanStatusNames, r.status);
+  if (!r.solved()) j["reason"] = r.reason;
+  j["planner"] = r.plan.planner;
+  j["wall_time_s"] = seconds;
+  j["repairs"] = r.repairs;
+  if (flown.hops > 0) {
+    j["flown"] = {{"hops", flown.hops},
+                  {"missing_over_m", Flown::kTolerance},
+                  {"missing", flown.off},
+                  {"missing_by_shooting", flown.off_shooting},
+                  {"worst_miss_m", flown.worst}};
+  }
+  j["totals"] = pj["totals"];
+  if (!out.empty() && r.solved()) j["plan_file"] = out;
+  printJson(j);
+}
+
+void printSummary(const planner::PlanResult& r, const std::string& cliff, double seconds) {
+  const planner::Plan& plan = r.plan;
+  const planner::Scenario& s = plan.scenario;
+  std::cout << "Plan (" << plan.planner << ") of " << s.formation.robots << " robots on "
+            << s.body.name << " to " << formatNumber(plan.goal_height, 4) << " m on " << cliff
+            << "\n";
+  if (!r.solved()) {
+    std::cout << "  not solved (" << choiceName(planner::kPlanStatusNames, r.status)
+              << "): " << r.reason << "\n";
+  }
+  const auto& t = plan.totals;
+  std::cout << "  hops " << plan.hops.size() << ", climbed " << formatNumber(t.height_climbed, 5)
+            << " m in " << formatNumber(t.time, 5) << " s, worst contingency margin "
+            << formatNumber(t.worst_contingency_margin, 3) << " (planned in "
+            << formatNumber(seconds, 3) << " s";
+  if (r.repairs > 0) {
+    std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
+  }
+  std::cout << ")\n";
+  const Flown flown = flownOf(plan);
+  if (flown.hops > 0) {
+    std::cout << "  flown alone in the 6-DOF model (open-loop, the PD loop steering): "
+              << flown.hops - flown.off << " of " << flown.hops << " hops land within "
+              << formatNumber(Flown::kTolerance * 100.0, 3) << " cm, worst "
+              << formatNumber(flown.worst, 3) << " m";
+    if (flown.off > 0) {
+      std::cout << "; " << flown.off << " (" << flown.off_shooting
+                << " by the shooting) turn the thrust faster than the wheels follow";
+    }
+    std::cout << "\n";
+  }
+  Table tab({"robot", "propellant used [g]", "left [g]"});
+  for (std::size_t k = 0; k < t.propellant_used.size(); ++k) {
+    tab.add({std::to_string(k + 1), formatNumber(t.propellant_used[k] * 1000.0, 5),
+             formatNumber(t.propellant_left[k] * 1000.0, 5)});
+  }
+  tab.print(std::cout);
+  std::cout.flush();
+}
+
+}  // namespace
+
+Runner addPlanCommand(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
       "plan",
       "Plan the formation's climb to --goal-height: every stance in equilibrium with what its "
@@ -96,62 +249,8 @@ Runner addPlanCommand(CLI::App& app) {
   sub->add_option("--out", o->out, "write the plan (JSON) here, for cliffhop simulate");
 
   return [o, sub]() {
-    planner::Scenario s = resolveScenario(o->common);
-    // The scenario's `plan:` section gives the request; a flag given overrides its field.
-    planner::PlanRequest req = s.plan;
-    const auto given = [&](const char* flag) { return sub->count(flag) > 0; };
-    if (given("--goal-height")) req.goal_height_m = o->goal_height;
-    if (given("--planner")) {
-      for (const auto& c : planner::kPlannerKindNames) {
-        if (c.name == o->planner) req.planner = c.value;
-      }
-    }
-    if (given("--objective")) {
-      for (const auto& c : planner::kPlanObjectiveNames) {
-        if (c.name == o->objective) req.objective = c.value;
-      }
-    }
-    if (given("--weights")) {
-      if (req.objective != planner::PlanObjective::weighted) {
-        throw InputError(
-            "--weights needs --objective weighted, got --objective " + req.objectiveName(),
-            "--weights");
-      }
-      req.weight_propellant_per_kg = o->weights[0];
-      req.weight_time_per_s = o->weights[1];
-      req.weight_risk = o->weights[2];
-    } else if (given("--objective") && req.objective == planner::PlanObjective::weighted) {
-      throw InputError("--objective weighted needs --weights P,T,R (three numbers)", "--weights");
-    }
-    if (given("--hop-at-once")) req.hop_at_once = o->hop_at_once;
-    if (given("--hop-rise")) req.hop_rise_m = o->hop_rise;
-    if (given("--site-radius")) req.site_radius_m = o->site_radius;
-    if (given("--time-limit")) req.time_limit_s = o->time_limit;
-    if (given("--horizon")) req.horizon_m = o->horizon;
-    if (given("--heuristic-weight")) req.heuristic_weight = o->heuristic_weight;
-    if (given("--dynamic-catch")) req.dynamic_catch = o->dynamic_catch;
-    // A request's field is named by its flag when the flag gave it.
-    const std::pair<const char*, const char*> flags[] = {
-        {"plan.goal_height_m", "--goal-height"},
-        {"plan.hop_at_once", "--hop-at-once"},
-        {"plan.hop_rise_m", "--hop-rise"},
-        {"plan.site_radius_m", "--site-radius"},
-        {"plan.time_limit_s", "--time-limit"},
-        {"plan.horizon_m", "--horizon"},
-        {"plan.heuristic_weight", "--heuristic-weight"},
-        {"plan.weight_propellant_per_kg", "--weights"},
-        {"plan.weight_time_per_s", "--weights"},
-        {"plan.weight_risk", "--weights"},
-        {"terrain.spines_per_grip", "--wall-spines"},
-        {"terrain.top_m", "--wall-height"},
-    };
-    const auto asFlag = [&](const InputError& e) {
-      for (const auto& [field, flag] : flags) {
-        if (e.key() == field && e.file().empty() && given(flag))
-          return InputError(e.detail(), flag);
-      }
-      return e;
-    };
+    const planner::Scenario s = resolveScenario(o->common);
+    const planner::PlanRequest req = requestFrom(*o, *sub, s.plan);
 
     const bool tty = isatty(STDERR_FILENO) != 0;
     auto last = std::chrono::steady_clock::now();
@@ -163,102 +262,33 @@ Runner addPlanCommand(CLI::App& app) {
       std::cerr << (tty ? "\r" : "") << "plan: " << what << (tty ? "   " : "\n") << std::flush;
     };
     planner::PlanResult r;
-    double shear = 0.0;
     try {
       req.validate(s.formation.robots);
-      Terrain terrain;
-      if (o->terrain.empty()) {
-        terrain = Terrain::flatWall(o->wall_spines, o->wall_height);
-        shear = o->wall_spines * s.microspines.capacity_mean;
-      } else {
-        terrain = Terrain::load(o->terrain, s.microspines);
-      }
+      const Terrain terrain = o->terrain.empty() ? Terrain::flatWall(o->wall_spines, o->wall_height)
+                                                 : Terrain::load(o->terrain, s.microspines);
       ClimbPlanner climb(s, terrain);
       if (tty && req.planner != planner::PlannerKind::fixed_gait) {
         std::cerr << "plan: tabulating hops (NLopt) ...";
       }
       r = climb.plan(req, progress);
     } catch (const InputError& e) {
-      throw asFlag(e);
+      throw asFlag(e, *sub);
     }
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const planner::Plan& plan = r.plan;
 
-    // How the hops fly alone in the 6-DOF model (terrain plans): the wheels' verdict.
-    constexpr double kFlownTolerance = 0.05;  // [m]
-    std::size_t flown = 0, flown_off = 0, flown_off_shooting = 0;
-    double flown_worst = 0.0;
-    for (const planner::PlannedHop& h : plan.hops) {
-      if (!h.flown_miss) continue;
-      ++flown;
-      flown_worst = std::max(flown_worst, *h.flown_miss);
-      if (*h.flown_miss > kFlownTolerance) {
-        ++flown_off;
-        if (h.solver != "ipopt") ++flown_off_shooting;
-      }
-    }
-    const nlohmann::ordered_json pj = planner::toJson(plan);
-    if (!o->out.empty() && r.solved()) {
-      writeTextFileAtomically(o->out, pj.dump(1) + "\n");
-    }
+    const nlohmann::ordered_json pj = planner::toJson(r.plan);
+    if (!o->out.empty() && r.solved()) writeTextFileAtomically(o->out, pj.dump(1) + "\n");
     if (o->common.json) {
-      nlohmann::ordered_json j;
-      j["succeeded"] = r.solved();
-      j["status"] = choiceName(planner::kPlanStatusNames, r.status);
-      if (!r.solved()) j["reason"] = r.reason;
-      j["planner"] = plan.planner;
-      j["wall_time_s"] = seconds;
-      j["repairs"] = r.repairs;
-      if (flown > 0) {
-        j["flown"] = {{"hops", flown},
-                      {"missing_over_m", kFlownTolerance},
-                      {"missing", flown_off},
-                      {"missing_by_shooting", flown_off_shooting},
-                      {"worst_miss_m", flown_worst}};
-      }
-      j["totals"] = pj["totals"];
-      if (!o->out.empty() && r.solved()) j["plan_file"] = o->out;
-      printJson(j);
+      printJsonSummary(r, pj, seconds, o->out);
     } else {
-      std::cout << "Plan (" << plan.planner << ") of " << s.formation.robots << " robots on "
-                << s.body.name << " to " << formatNumber(req.goal_height_m, 4) << " m on "
-                << (o->terrain.empty() ? "a flat wall, " + formatNumber(o->wall_spines, 3) +
-                                             " spines per grip (" + formatNumber(shear, 4) + " N)"
-                                       : o->terrain)
-                << "\n";
-      if (!r.solved()) {
-        std::cout << "  not solved (" << choiceName(planner::kPlanStatusNames, r.status)
-                  << "): " << r.reason << "\n";
-      }
-      const auto& t = plan.totals;
-      std::cout << "  hops " << plan.hops.size() << ", climbed "
-                << formatNumber(t.height_climbed, 5) << " m in " << formatNumber(t.time, 5)
-                << " s, worst contingency margin " << formatNumber(t.worst_contingency_margin, 3)
-                << " (planned in " << formatNumber(seconds, 3) << " s";
-      if (r.repairs > 0) {
-        std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
-      }
-      std::cout << ")\n";
-      if (flown > 0) {
-        std::cout << "  flown alone in the 6-DOF model (open-loop, the PD loop steering): "
-                  << flown - flown_off << " of " << flown << " hops land within "
-                  << formatNumber(kFlownTolerance * 100.0, 3) << " cm, worst "
-                  << formatNumber(flown_worst, 3) << " m";
-        if (flown_off > 0) {
-          std::cout << "; " << flown_off << " (" << flown_off_shooting
-                    << " by the shooting) turn the thrust faster than the wheels follow";
-        }
-        std::cout << "\n";
-      }
-      Table tab({"robot", "propellant used [g]", "left [g]"});
-      for (std::size_t k = 0; k < t.propellant_used.size(); ++k) {
-        tab.add({std::to_string(k + 1), formatNumber(t.propellant_used[k] * 1000.0, 5),
-                 formatNumber(t.propellant_left[k] * 1000.0, 5)});
-      }
-      tab.print(std::cout);
-      std::cout.flush();
+      const double shear = o->wall_spines * s.microspines.capacity_mean;
+      printSummary(r,
+                   o->terrain.empty() ? "a flat wall, " + formatNumber(o->wall_spines, 3) +
+                                            " spines per grip (" + formatNumber(shear, 4) + " N)"
+                                      : o->terrain,
+                   seconds);
       if (!o->out.empty() && r.solved()) std::cerr << "wrote " << o->out << "\n";
     }
     return r.solved() ? int{kExitOk} : int{kExitInfeasible};
