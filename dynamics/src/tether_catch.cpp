@@ -159,6 +159,84 @@ struct AnchorPeak {
   double hi{0.0};
 };
 
+/// How long a catch is followed when the options leave it open: the fall from the top of the
+/// stance to its bottom and a tether's length per free node, and three periods of a robot on
+/// one tether.
+double defaultCatchDuration(const TetherNetwork& net, std::size_t states, double robot_mass,
+                            double gravity) {
+  const TetherParams& p = net.params();
+  double z_lo = std::numeric_limits<double>::infinity();
+  double z_hi = -z_lo;
+  for (const auto& s : net.stance()) {
+    z_lo = std::min(z_lo, s.z());
+    z_hi = std::max(z_hi, s.z());
+  }
+  const double free_nodes = static_cast<double>(states) / 6.0;  // 6 states per free node
+  const double h = (z_hi - z_lo) + p.max_length * free_nodes;
+  return std::sqrt(2.0 * h / gravity) + 3.0 * 2.0 * kPi * std::sqrt(robot_mass / p.stiffness);
+}
+
+/// What an event of the catch is.
+enum class CatchEvent { kTaut, kClamp, kStop };
+
+/// Events: taut/slack, the tension-only clamp (with damping) and the stop, per moving tether.
+void addTetherEvents(CatchSystem& sys, const TetherParams& p, std::vector<Event<State>>& events,
+                     std::vector<CatchEvent>& kinds) {
+  for (std::size_t e : sys.movingEdges()) {
+    events.push_back(
+        {.g = [&sys, e, &p](
+                  double, const State& x) { return sys.lengthAndRate(x, e).first - p.rest_length; },
+         .direction = EventDirection::kBoth,
+         .terminal = true,
+         .name = "taut/slack"});
+    kinds.push_back(CatchEvent::kTaut);
+    if (p.damping > 0.0) {
+      events.push_back({.g =
+                            [&sys, e, &p](double, const State& x) {
+                              const auto [len, rate] = sys.lengthAndRate(x, e);
+                              return p.stiffness * (len - p.rest_length) + p.damping * rate;
+                            },
+                        .direction = EventDirection::kBoth,
+                        .terminal = true,
+                        .name = "tension clamp"});
+      kinds.push_back(CatchEvent::kClamp);
+    }
+    events.push_back(
+        {.g = [&sys, e, &p](
+                  double, const State& x) { return sys.lengthAndRate(x, e).first - p.max_length; },
+         .direction = EventDirection::kRising,
+         .terminal = true,
+         .name = "stop"});
+    kinds.push_back(CatchEvent::kStop);
+  }
+}
+
+/// Where \p f is largest in [a, b] (golden-section search; \p f unimodal there).
+template <class F>
+double goldenSectionMax(F&& f, double a, double b) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double c = b - kInvPhi * (b - a);
+  double d = a + kInvPhi * (b - a);
+  double fc = f(c);
+  double fd = f(d);
+  for (int it = 0; it < 60 && (b - a) > 1e-13 * std::max(1.0, std::abs(b)); ++it) {
+    if (fc > fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - kInvPhi * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + kInvPhi * (b - a);
+      fd = f(d);
+    }
+  }
+  return 0.5 * (a + b);
+}
+
 }  // namespace
 
 void CatchOptions::validate() const {
@@ -234,50 +312,13 @@ CatchResult simulateCatch(const TetherNetwork& net, RobotMask falling, double ro
   const TetherParams& p = net.params();
   CatchSystem sys(net, falling, robot_mass, gravity, options.hub_mass_fraction * robot_mass,
                   stance.nodes);
-  double t_end = options.duration;
-  if (t_end == 0.0) {
-    double z_lo = std::numeric_limits<double>::infinity();
-    double z_hi = -z_lo;
-    for (const auto& s : net.stance()) {
-      z_lo = std::min(z_lo, s.z());
-      z_hi = std::max(z_hi, s.z());
-    }
-    const double free_nodes = static_cast<double>(sys.size()) / 6.0;  // 6 states per free node
-    const double h = (z_hi - z_lo) + p.max_length * free_nodes;
-    t_end = std::sqrt(2.0 * h / gravity) + 3.0 * 2.0 * kPi * std::sqrt(robot_mass / p.stiffness);
-  }
+  const double t_end = options.duration > 0.0
+                           ? options.duration
+                           : defaultCatchDuration(net, sys.size(), robot_mass, gravity);
 
-  // Events: taut/slack, the tension-only clamp (with damping) and the stop, per moving tether.
-  enum class Kind { kTaut, kClamp, kStop };
   std::vector<Event<State>> events;
-  std::vector<Kind> kinds;
-  for (std::size_t e : sys.movingEdges()) {
-    events.push_back(
-        {.g = [&sys, e, &p](
-                  double, const State& x) { return sys.lengthAndRate(x, e).first - p.rest_length; },
-         .direction = EventDirection::kBoth,
-         .terminal = true,
-         .name = "taut/slack"});
-    kinds.push_back(Kind::kTaut);
-    if (p.damping > 0.0) {
-      events.push_back({.g =
-                            [&sys, e, &p](double, const State& x) {
-                              const auto [len, rate] = sys.lengthAndRate(x, e);
-                              return p.stiffness * (len - p.rest_length) + p.damping * rate;
-                            },
-                        .direction = EventDirection::kBoth,
-                        .terminal = true,
-                        .name = "tension clamp"});
-      kinds.push_back(Kind::kClamp);
-    }
-    events.push_back(
-        {.g = [&sys, e, &p](
-                  double, const State& x) { return sys.lengthAndRate(x, e).first - p.max_length; },
-         .direction = EventDirection::kRising,
-         .terminal = true,
-         .name = "stop"});
-    kinds.push_back(Kind::kStop);
-  }
+  std::vector<CatchEvent> kinds;
+  addTetherEvents(sys, p, events, kinds);
 
   // Peaks over the samples of every step.
   const std::vector<int>& anchors = sys.anchors();
@@ -337,12 +378,12 @@ CatchResult simulateCatch(const TetherNetwork& net, RobotMask falling, double ro
     t = res.t;
     x = res.x;
     if (res.status == IntegrationStatus::kEvent) {
-      const Kind kind = kinds[res.events.back().index];
-      if (kind == Kind::kStop) {
+      const CatchEvent kind = kinds[res.events.back().index];
+      if (kind == CatchEvent::kStop) {
         out.status = CatchStatus::kTetherAtStop;
         break;
       }
-      if (kind == Kind::kTaut && std::isnan(out.taut_time)) out.taut_time = t;
+      if (kind == CatchEvent::kTaut && std::isnan(out.taut_time)) out.taut_time = t;
       continue;
     }
     if (res.status != IntegrationStatus::kReachedEnd) {
@@ -362,31 +403,8 @@ CatchResult simulateCatch(const TetherNetwork& net, RobotMask falling, double ro
         sys.loads(xs, wall, tensions);
         return measure(wall[j]);
       };
-      const double lo = std::max(step.tStart(), pk.lo);
-      const double hi = std::min(step.tEnd(), pk.hi);
-      constexpr double kInvPhi = 0.6180339887498949;
-      double a = lo;
-      double b = hi;
-      double c = b - kInvPhi * (b - a);
-      double d = a + kInvPhi * (b - a);
-      double fc = f(c);
-      double fd = f(d);
-      for (int it = 0; it < 60 && (b - a) > 1e-13 * std::max(1.0, std::abs(b)); ++it) {
-        if (fc > fd) {
-          b = d;
-          d = c;
-          fd = fc;
-          c = b - kInvPhi * (b - a);
-          fc = f(c);
-        } else {
-          a = c;
-          c = d;
-          fc = fd;
-          d = a + kInvPhi * (b - a);
-          fd = f(d);
-        }
-      }
-      const double tm = 0.5 * (a + b);
+      const double tm =
+          goldenSectionMax(f, std::max(step.tStart(), pk.lo), std::min(step.tEnd(), pk.hi));
       const double fm = f(tm);
       if (fm > pk.load) {
         pk.load = fm;
