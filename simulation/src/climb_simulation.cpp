@@ -186,6 +186,14 @@ class Climb {
   void sample(double t, const State& x);
   bool letGo(std::size_t r, double t);
   Outcome advance(double t_end, bool hang);
+  // advance()'s parts: let go the anchors already overloaded (false: the formation falls);
+  // the events of a segment; the samples and loads of a step; what an event does (empty: go
+  // on).
+  bool releaseOverloaded(bool& released);
+  void segmentEvents(bool hang, std::vector<dynamics::Event<State>>& events,
+                     std::vector<std::pair<Kind, std::size_t>>& what);
+  void observe(const Dense& step);
+  std::optional<Outcome> onEvent(Kind kind, std::size_t index, const State& x);
   [[nodiscard]] int anchoredCount() const {
     int n = 0;
     for (const Robot& b : robots_) n += b.mode == Mode::kAnchored ? 1 : 0;
@@ -345,9 +353,131 @@ bool Climb::letGo(std::size_t r, double t) {
   return anchoredCount() > 0;
 }
 
-Outcome Climb::advance(double t_end, bool hang) {
+bool Climb::releaseOverloaded(bool& released) {
+  released = false;
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    if (robots_[r].mode == Mode::kAnchored && grips_[r].utilisation(wallForce(r)) > 1.0) {
+      released = true;
+      if (!letGo(r, t_)) {
+        fell(t_, "every anchor let go at t = " + formatNumber(t_, 5) + " s: the formation falls");
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+void Climb::segmentEvents(bool hang, std::vector<dynamics::Event<State>>& events,
+                          std::vector<std::pair<Kind, std::size_t>>& what) {
   const double l0 = net_.params().rest_length;
   const double l_max = net_.params().max_length;
+  for (std::size_t r = 0; r < robots_.size(); ++r) {
+    if (robots_[r].mode != Mode::kAnchored) continue;
+    events.push_back({.g =
+                          [this, r](double, const State& xs) {
+                            load(xs);
+                            return grips_[r].utilisation(wallForce(r)) - 1.0;
+                          },
+                      .direction = dynamics::EventDirection::kRising,
+                      .terminal = true,
+                      .name = "let go"});
+    what.emplace_back(Kind::kLetGo, r);
+  }
+  for (std::size_t e = 0; e < net_.edges().size(); ++e) {
+    // Taut/slack, a micrometre above L0: a massless hub pulled by one tether slides until
+    // that tether is just slack, so a hub tether often sits at L0 to the hub solve's
+    // tolerance (3e-12 m) and an event at L0 itself would chatter.
+    events.push_back({.g =
+                          [this, e, l0](double, const State& xs) {
+                            load(xs);
+                            return tethers_.state().length[e] - (l0 + kTautOffset);
+                          },
+                      .direction = dynamics::EventDirection::kBoth,
+                      .terminal = true,
+                      .name = "taut"});
+    what.emplace_back(Kind::kTaut, e);
+    events.push_back({.g =
+                          [this, e, l_max](double, const State& xs) {
+                            load(xs);
+                            return tethers_.state().length[e] - l_max;
+                          },
+                      .direction = dynamics::EventDirection::kRising,
+                      .terminal = true,
+                      .name = "stop"});
+    what.emplace_back(Kind::kStop, e);
+  }
+  if (hang) {
+    // The speed of the next robot to recover is least where v . a turns positive.
+    events.push_back({.g =
+                          [this](double, const State& xs) {
+                            load(xs);
+                            const std::size_t r = moving_.front();
+                            return vel_[r].dot(acceleration(r, xs(RobotState::kM)));
+                          },
+                      .direction = dynamics::EventDirection::kRising,
+                      .terminal = true,
+                      .name = "slowest"});
+    what.emplace_back(Kind::kSettle, 0);
+  }
+}
+
+void Climb::observe(const Dense& step) {
+  State xe(kN * static_cast<Eigen::Index>(moving_.size()));
+  // Times inside the step by 1e-6 of it, and the middle of a step shorter than 1 us (an
+  // event's restart): the rounding of t relative to a tiny span would fail the dense
+  // output's check at its very ends.
+  const double ts = step.tStart(), span = step.tEnd() - step.tStart();
+  const auto inside = [&](double t) {
+    if (!(span > 1e-6)) return ts + 0.5 * span;
+    return ts + std::clamp((t - ts) / span, 1e-6, 1.0 - 1e-6) * span;
+  };
+  if (o_.sample_interval > 0.0) {
+    while (next_sample_ <= step.tEnd() + 1e-12) {
+      if (next_sample_ >= step.tStart() - 1e-12) {
+        step.evaluate(inside(next_sample_), xe);
+        sample(next_sample_, xe);
+      }
+      next_sample_ += o_.sample_interval;
+    }
+  }
+  step.evaluate(inside(step.tEnd()), xe);
+  measure(step.tEnd(), xe);
+}
+
+std::optional<Outcome> Climb::onEvent(Kind kind, std::size_t index, const State& x) {
+  switch (kind) {
+    case Kind::kLetGo:
+      if (!letGo(index, t_)) {
+        fell(t_, "robot " + std::to_string(index + 1) + ", the last anchor, let go at t = " +
+                     formatNumber(t_, 5) + " s: the formation falls");
+        return Outcome::kFell;
+      }
+      break;
+    case Kind::kTaut:
+      break;
+    case Kind::kStop: {
+      const auto ed = net_.edges()[index];
+      fell(t_, "the tether " + std::to_string(ed[0]) + "-" + std::to_string(ed[1]) +
+                   " reached its stop (" + formatNumber(net_.params().max_length, 4) +
+                   " m) at t = " + formatNumber(t_, 5) + " s: the formation falls");
+      return Outcome::kFell;
+    }
+    case Kind::kSettle: {
+      // At rest enough to hop from: slow, long enough after the slip, and not in the snatch.
+      load(x);
+      const std::size_t r = moving_.front();
+      const double g = model_.gravity().acceleration(pos_[r]).norm();
+      if (vel_[r].norm() < kSettleSpeed && t_ - robots_[r].fall_time >= kSettleMinTime &&
+          acceleration(r, robots_[r].s.mass).norm() < kSettleAcceleration * g) {
+        return Outcome::kSettled;
+      }
+      break;
+    }
+  }
+  return std::nullopt;
+}
+
+Outcome Climb::advance(double t_end, bool hang) {
   for (int seg = 0; seg < kMaxSegments; ++seg) {
     moving_.clear();
     cache_valid_ = false;
@@ -358,15 +488,7 @@ Outcome Climb::advance(double t_end, bool hang) {
     // Anchors overloaded already (a load that jumped at a touchdown) let go at once.
     load(x);
     bool released = false;
-    for (std::size_t r = 0; r < robots_.size(); ++r) {
-      if (robots_[r].mode == Mode::kAnchored && grips_[r].utilisation(wallForce(r)) > 1.0) {
-        released = true;
-        if (!letGo(r, t_)) {
-          fell(t_, "every anchor let go at t = " + formatNumber(t_, 5) + " s: the formation falls");
-          return Outcome::kFell;
-        }
-      }
-    }
+    if (!releaseOverloaded(released)) return Outcome::kFell;
     if (released) continue;
     if (moving_.empty()) {
       if (o_.sample_interval > 0.0) {
@@ -382,81 +504,11 @@ Outcome Climb::advance(double t_end, bool hang) {
 
     std::vector<dynamics::Event<State>> events;
     std::vector<std::pair<Kind, std::size_t>> what;
-    for (std::size_t r = 0; r < robots_.size(); ++r) {
-      if (robots_[r].mode != Mode::kAnchored) continue;
-      events.push_back({.g =
-                            [this, r](double, const State& xs) {
-                              load(xs);
-                              return grips_[r].utilisation(wallForce(r)) - 1.0;
-                            },
-                        .direction = dynamics::EventDirection::kRising,
-                        .terminal = true,
-                        .name = "let go"});
-      what.emplace_back(Kind::kLetGo, r);
-    }
-    for (std::size_t e = 0; e < net_.edges().size(); ++e) {
-      // Taut/slack, a micrometre above L0: a massless hub pulled by one tether slides until
-      // that tether is just slack, so a hub tether often sits at L0 to the hub solve's
-      // tolerance (3e-12 m) and an event at L0 itself would chatter.
-      {
-        events.push_back({.g =
-                              [this, e, l0](double, const State& xs) {
-                                load(xs);
-                                return tethers_.state().length[e] - (l0 + kTautOffset);
-                              },
-                          .direction = dynamics::EventDirection::kBoth,
-                          .terminal = true,
-                          .name = "taut"});
-        what.emplace_back(Kind::kTaut, e);
-      }
-      events.push_back({.g =
-                            [this, e, l_max](double, const State& xs) {
-                              load(xs);
-                              return tethers_.state().length[e] - l_max;
-                            },
-                        .direction = dynamics::EventDirection::kRising,
-                        .terminal = true,
-                        .name = "stop"});
-      what.emplace_back(Kind::kStop, e);
-    }
-    if (hang) {
-      // The speed of the next robot to recover is least where v . a turns positive.
-      events.push_back({.g =
-                            [this](double, const State& xs) {
-                              load(xs);
-                              const std::size_t r = moving_.front();
-                              return vel_[r].dot(acceleration(r, xs(RobotState::kM)));
-                            },
-                        .direction = dynamics::EventDirection::kRising,
-                        .terminal = true,
-                        .name = "slowest"});
-      what.emplace_back(Kind::kSettle, 0);
-    }
-    auto observer = [this](const Dense& step) {
-      State xe(kN * static_cast<Eigen::Index>(moving_.size()));
-      // Times inside the step by 1e-6 of it, and the middle of a step shorter than 1 us (an
-      // event's restart): the rounding of t relative to a tiny span would fail the dense
-      // output's check at its very ends.
-      const double ts = step.tStart(), span = step.tEnd() - step.tStart();
-      const auto inside = [&](double t) {
-        if (!(span > 1e-6)) return ts + 0.5 * span;
-        return ts + std::clamp((t - ts) / span, 1e-6, 1.0 - 1e-6) * span;
-      };
-      if (o_.sample_interval > 0.0) {
-        while (next_sample_ <= step.tEnd() + 1e-12) {
-          if (next_sample_ >= step.tStart() - 1e-12) {
-            step.evaluate(inside(next_sample_), xe);
-            sample(next_sample_, xe);
-          }
-          next_sample_ += o_.sample_interval;
-        }
-      }
-      step.evaluate(inside(step.tEnd()), xe);
-      measure(step.tEnd(), xe);
-    };
+    segmentEvents(hang, events, what);
     const auto res =
         dopri_.integrate([this](double t, const State& xs, State& dx) { rhs(t, xs, dx); }, t_, x,
-                         t_end, std::span<const dynamics::Event<State>>(events), observer);
+                         t_end, std::span<const dynamics::Event<State>>(events),
+                         [this](const Dense& step) { observe(step); });
     out_.steps += res.steps_accepted;
     ++out_.segments;
     unpack(res.x);
@@ -467,37 +519,8 @@ Outcome Climb::advance(double t_end, bool hang) {
                    " s: " + dynamics::toString(res.status));
       return Outcome::kFell;
     }
-    const auto& hit = res.events.back();
-    const auto [kind, index] = what[hit.index];
-    switch (kind) {
-      case Kind::kLetGo:
-        if (!letGo(index, t_)) {
-          fell(t_, "robot " + std::to_string(index + 1) + ", the last anchor, let go at t = " +
-                       formatNumber(t_, 5) + " s: the formation falls");
-          return Outcome::kFell;
-        }
-        break;
-      case Kind::kTaut:
-        break;
-      case Kind::kStop: {
-        const auto ed = net_.edges()[index];
-        fell(t_, "the tether " + std::to_string(ed[0]) + "-" + std::to_string(ed[1]) +
-                     " reached its stop (" + formatNumber(l_max, 4) +
-                     " m) at t = " + formatNumber(t_, 5) + " s: the formation falls");
-        return Outcome::kFell;
-      }
-      case Kind::kSettle: {
-        // At rest enough to hop from: slow, long enough after the slip, and not in the snatch.
-        load(res.x);
-        const std::size_t r = moving_.front();
-        const double g = model_.gravity().acceleration(pos_[r]).norm();
-        if (vel_[r].norm() < kSettleSpeed && t_ - robots_[r].fall_time >= kSettleMinTime &&
-            acceleration(r, robots_[r].s.mass).norm() < kSettleAcceleration * g) {
-          return Outcome::kSettled;
-        }
-        break;
-      }
-    }
+    const auto [kind, index] = what[res.events.back().index];
+    if (const auto outcome = onEvent(kind, index, res.x)) return *outcome;
   }
   fell(t_, "too many integration segments");
   return Outcome::kFell;
