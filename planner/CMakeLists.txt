@@ -22,5 +22,5 @@ cliffhop_add_module(NAME planner
     src/terrain_sites.cpp
   # yaml-cpp is public: field_io.hpp, the visitors that read declared fields, is included by
   # the libraries above that declare options of their own.
-  PUBLIC_DEPS cliffhop::dynamics nlohmann_json::nlohmann_json cliffhop_ext::ompl yaml-cpp
+  PUBLIC_DEPS cliffhop::dynamics cliffhop::terrain nlohmann_json::nlohmann_json cliffhop_ext::ompl yaml-cpp
   )

@@ -44,9 +44,7 @@ class RoundSites final : public planner::SiteSource {
       if ((sites_[i].position - p).norm() <= radius) out.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  [[nodiscard]] std::optional<dynamics::ClearanceQuery> clearance() const override {
-    return std::nullopt;
-  }
+  [[nodiscard]] std::optional<SignedDistance> clearance() const override { return std::nullopt; }
 
  private:
   std::vector<planner::PlannerSite> sites_;

@@ -94,7 +94,7 @@ Runner addHopCommand(CLI::App& app) {
     if (o->ground) {
       req.start_W = Eigen::Vector3d(0.0, 0.0, r);
       req.target_W = Eigen::Vector3d(o->across, 0.0, r + o->rise);
-      req.terrain = dynamics::ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+      req.terrain = SignedDistance{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
         if (grad) *grad = Eigen::Vector3d::UnitZ();
         return p.z();
       }};

@@ -224,7 +224,7 @@ class Reproducer {
     const double r = s_.robot.radius();
     req.start_W = Eigen::Vector3d(0.0, 0.0, r);
     req.target_W = Eigen::Vector3d(across, 0.0, r);
-    req.terrain = dynamics::ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+    req.terrain = SignedDistance{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
       if (grad) *grad = Eigen::Vector3d::UnitZ();
       return p.z();
     }};

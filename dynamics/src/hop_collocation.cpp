@@ -435,7 +435,7 @@ void HopCollocation::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) c
   for (int j = 0; j < n_clearance_; ++j) {
     const int node = j + 1;
     const Eigen::Vector3d p = req_.start_W + L_ * x.segment<3>(stateVar(node));
-    g(row_clearance_ + j) = (req_.terrain->distance(p, nullptr) - clearanceRequired(node)) / L_;
+    g(row_clearance_ + j) = ((*req_.terrain)(p, nullptr) - clearanceRequired(node)) / L_;
   }
 }
 
@@ -537,7 +537,7 @@ void HopCollocation::emitJacobian(const Eigen::VectorXd* xp, E& out) const {
     const int node = j + 1;
     const Eigen::Vector3d p = req_.start_W + L_ * x.segment<3>(stateVar(node));
     Eigen::Vector3d grad = Eigen::Vector3d::Zero();
-    (void)req_.terrain->distance(p, &grad);
+    (void)(*req_.terrain)(p, &grad);
     for (int i = 0; i < 3; ++i) out.add(row_clearance_ + j, stateVar(node) + i, grad(i));
   }
 }

@@ -175,7 +175,7 @@ class Shooting {
       const Point& p = pts[static_cast<std::size_t>(std::clamp(idx, 1, n - 2))];
       const double s = static_cast<double>(idx) / (n - 1);
       const double required = req_.limits.clearanceRequired(s, req_.robot.radius());
-      const double dist = req_.terrain ? req_.terrain->distance(p.p, nullptr) : p.p.y();
+      const double dist = req_.terrain ? (*req_.terrain)(p.p, nullptr) : p.p.y();
       ineq[k++] = (required - dist) / L_;
     }
   }

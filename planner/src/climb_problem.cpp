@@ -252,7 +252,7 @@ bool ClimbProblem::arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
     // The chord between the centres: a screen, not the flight. (The coast's own shape, a
     // throw topping out at the target, refuses most hops up this relief that the exact hop
     // then makes by shaping its burn; the exact hop's clearance constraints decide.)
-    if (clearance_->distance(a + s * d, nullptr) < need) return false;
+    if ((*clearance_)(a + s * d, nullptr) < need) return false;
   }
   return true;
 }

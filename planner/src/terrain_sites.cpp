@@ -16,7 +16,7 @@ constexpr double kMinSlope = 0.1;      // [-]
 // The farthest a gripping sphere sits off its site, in radii: farther, its spines miss the rock.
 constexpr double kReachableStandoff = 0.5;
 
-double standoffOf(const terrain::ClearanceFunction& distance, const Eigen::Vector3d& p,
+double standoffOf(const SignedDistance& distance, const Eigen::Vector3d& p,
                   const Eigen::Vector3d& n, double radius) {
   double extra = 0.0;
   for (int k = 0; k < 50; ++k) {
@@ -35,7 +35,7 @@ TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, doub
                            double robot_radius, double gravity)
     : terrain_(std::move(terrain)) {
   const double weight = robot_mass * gravity;
-  const terrain::ClearanceFunction distance = terrain_->clearance();
+  const SignedDistance distance = terrain_->clearance();
   const terrain::HeightField& field = terrain_->heightField();
   const double x_lo = field.x0();
   const double x_hi = field.x0() + (field.nx() - 1) * field.spacing();
@@ -70,8 +70,6 @@ void TerrainSites::near(const Eigen::Vector3d& p, double radius,
   terrain_->siteIndex().radius(p, radius, out);
 }
 
-std::optional<dynamics::ClearanceQuery> TerrainSites::clearance() const {
-  return dynamics::ClearanceQuery{terrain_->clearance()};
-}
+std::optional<SignedDistance> TerrainSites::clearance() const { return terrain_->clearance(); }
 
 }  // namespace cliffhop::planner

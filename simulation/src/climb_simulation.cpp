@@ -628,7 +628,7 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
     req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
     // It starts where it is, which may overlap the rock's model (a touchdown is the end of a
     // profile, not a contact): by that much and a centimetre more at its ends.
-    const double overlap = req.robot.radius() - req.terrain->distance(req.start_W, nullptr);
+    const double overlap = req.robot.radius() - (*req.terrain)(req.start_W, nullptr);
     req.limits.contact_allowance = std::max(0.0, overlap) + kContactSlack;
   }
   // A correction or a re-solve is optional: an Ipopt solve that stalls is given up where the

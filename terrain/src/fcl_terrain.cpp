@@ -56,7 +56,7 @@ double FclTerrain::sphereDistance(const Eigen::Vector3d& c, double radius,
   return d;
 }
 
-ClearanceFunction FclTerrain::clearance() const {
+SignedDistance FclTerrain::clearance() const {
   constexpr double kProbe = 1e-4;  // radius of the probe sphere [m]
   return [impl = impl_](const Eigen::Vector3d& p, Eigen::Vector3d* gradient) {
     const auto sphere = sphereAt(p, kProbe);

@@ -256,8 +256,7 @@ bool HeightField::sphereCollides(const Eigen::Vector3d& c, double radius) const 
   return signedDistance(c, nullptr, radius) <= radius;
 }
 
-ClearanceFunction HeightField::clearance(std::shared_ptr<const HeightField> field,
-                                         double max_search) {
+SignedDistance HeightField::clearance(std::shared_ptr<const HeightField> field, double max_search) {
   return [field = std::move(field), max_search](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
     return field->signedDistance(p, g, max_search);
   };

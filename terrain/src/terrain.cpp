@@ -44,7 +44,7 @@ Terrain& Terrain::operator=(Terrain&&) noexcept = default;
 
 double Terrain::resolution() const { return tree_->getResolution(); }
 
-ClearanceFunction Terrain::clearance(double max_search) const {
+SignedDistance Terrain::clearance(double max_search) const {
   return HeightField::clearance(field_, max_search);
 }
 

@@ -120,7 +120,7 @@ TEST(HopCollocation, DerivativesInverseSquareGravity) {
 TEST(HopCollocation, DerivativesWithTerrainClearance) {
   HopRequest r = marsHop({0.2, 0.15, 1.5});
   // A wall with a bulge: distance to the surface y = 0.05 sin(z), approximately.
-  r.terrain = ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+  r.terrain = SignedDistance{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
     if (grad) *grad = Eigen::Vector3d(0, 1, -0.05 * std::cos(p.z()));
     return p.y() - 0.05 * std::sin(p.z());
   }};

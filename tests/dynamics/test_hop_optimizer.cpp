@@ -155,7 +155,7 @@ TEST(HopOptimizer, AStartOverlappingTheRockIsEasedByTheContactAllowance) {
   HopRequest req = straightUp(1.0);
   const double r = req.robot.radius();
   req.start_W.y() = r - 0.03;
-  req.terrain = ClearanceQuery{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+  req.terrain = SignedDistance{[](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
     if (grad) *grad = Eigen::Vector3d::UnitY();
     return p.y();
   }};
@@ -209,7 +209,7 @@ TEST(HopOptimizer, AHopNoFullThrustBurnMakesIsSolvedThrottled) {
     }
     return d;
   };
-  req.terrain = ClearanceQuery{[rock](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+  req.terrain = SignedDistance{[rock](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
     if (grad) {
       for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3d e = 1e-6 * Eigen::Vector3d::Unit(i);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 
 namespace cliffhop::dynamics {

@@ -55,25 +55,6 @@ TEST(GripCapacity, IsotropicAndHookModels) {
   EXPECT_EQ(iso.holds(f), unit.utilisation(f) <= 20.0);
 }
 
-TEST(GripCapacity, FromRatingIsTerrainsHolds) {
-  terrain::GripRating rating;
-  rating.shear_capacity = 30.0;
-  rating.pull_off_capacity = 3.0;
-  rating.friction = 0.15;
-  const GripCapacity g = GripCapacity::fromRating(rating);
-  EXPECT_EQ(g.cone, 0.15);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-40.0, 40.0);
-  int agree = 0;
-  for (int i = 0; i < 20000; ++i) {
-    Eigen::Vector3d f(u(rng) * 0.2, u(rng) * 0.1, u(rng));
-    if (i % 7 == 0) f.y() = 0.0;
-    if (g.holds(f) == terrain::holds(rating, f)) ++agree;
-  }
-  EXPECT_EQ(agree, 20000);
-  EXPECT_EQ(g.utilisation({5, 0, -10}), GripCapacity::kInf);  // outside the hooks' cone
-}
-
 TEST(TetherStatics, OneRobotHangingFromOneAnchor) {
   // Robot 2 anchored at the origin; robot 1, above it, fails and hangs on one tether.
   const TetherNetwork net(tethers(TetherTopology::kChain), P{{0, 0, 1.2}, {0, 0, 0}});
@@ -207,11 +188,7 @@ TEST(TetherCascade, HooksCannotHoldTheXsSidewaysPull) {
   // hub): every anchor is pulled towards the hub, outside a hook's friction cone of 0.15.
   const P square{{1.5, 0, 1.5}, {1.5, 0, 0}, {0, 0, 1.5}, {0, 0, 0}};
   const TetherNetwork net(tethers(TetherTopology::kStar), square);
-  terrain::GripRating rating;
-  rating.shear_capacity = 1000.0;
-  rating.pull_off_capacity = 100.0;
-  rating.friction = 0.15;
-  const std::vector<GripCapacity> hooks(4, GripCapacity::fromRating(rating));
+  const std::vector<GripCapacity> hooks(4, GripCapacity{1000.0, 100.0, 0.15});
   const CascadeResult c = solveCascade(net, 0b0001, hooks, kMass, kG);
   ASSERT_FALSE(c.released.empty());
   // The first round: robots 2 and 3, pulled along the wall towards the sinking hub.

@@ -63,9 +63,7 @@ class SlabWall final : public SiteSource {
             std::vector<std::uint32_t>& out) const override {
     wall_.near(p, radius, out);
   }
-  [[nodiscard]] std::optional<dynamics::ClearanceQuery> clearance() const override {
-    return std::nullopt;
-  }
+  [[nodiscard]] std::optional<SignedDistance> clearance() const override { return std::nullopt; }
 
  private:
   FlatWallSites wall_;

@@ -3,12 +3,14 @@
 #include "cliffhop/planner/terrain_sites.hpp"
 
 #include <memory>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/stance_search.hpp"
 #include "cliffhop/terrain/cliff.hpp"
+#include "cliffhop/terrain/microspine_model.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -41,12 +43,12 @@ TEST(TerrainSites, ARobotRestsWhereItsSphereClearsTheRock) {
     }
     EXPECT_EQ(bare.site(i).standoff, 0.0);
     // Within 1 mm of resting against the rock (or at the 0.5 m cap, in a crack).
-    const double d = clearance->distance(sites.robotCentre(i, r), nullptr);
+    const double d = (*clearance)(sites.robotCentre(i, r), nullptr);
     if (p.standoff < 0.5) {
       EXPECT_GE(d, r - 1.5e-3) << i;
     }
     if (p.standoff > 0.0) ++pushed;
-    if (clearance->distance(bare.robotCentre(i, r), nullptr) < r - 1e-3) ++inside_without;
+    if ((*clearance)(bare.robotCentre(i, r), nullptr) < r - 1e-3) ++inside_without;
   }
   // The relief is rough at the robot's scale: one radius out along the normal, many spheres
   // would sit in the rock.
@@ -79,6 +81,27 @@ TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
     close += *h.flown_miss < 0.05 ? 1 : 0;
   }
   EXPECT_GT(close, plan.plan.hops.size() / 2);
+}
+
+// The statics' grip with a terrain rating's capacities and friction cone holds exactly what
+// the terrain says the rating holds.
+TEST(TerrainSites, TheStaticsGripOfARatingIsTerrainsHolds) {
+  terrain::GripRating rating;
+  rating.shear_capacity = 30.0;
+  rating.pull_off_capacity = 3.0;
+  rating.friction = 0.15;
+  const dynamics::GripCapacity g{rating.shear_capacity, rating.pull_off_capacity, rating.friction};
+  EXPECT_EQ(g.cone, 0.15);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  int agree = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Eigen::Vector3d f(u(rng) * 0.2, u(rng) * 0.1, u(rng));
+    if (i % 7 == 0) f.y() = 0.0;
+    if (g.holds(f) == terrain::holds(rating, f)) ++agree;
+  }
+  EXPECT_EQ(agree, 20000);
+  EXPECT_EQ(g.utilisation({5, 0, -10}), dynamics::GripCapacity::kInf);  // outside the hooks' cone
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ TEST(Terrain, LoadsAnOctreeWithoutSitesByDerivingThem) {
 
 TEST(Terrain, ClearanceIsTheHopOptimisersQuery) {
   const Terrain& t = smallCliff();
-  // dynamics::ClearanceQuery::distance has exactly this type.
+  // The hop optimiser's HopRequest::terrain has exactly this type.
   const std::function<double(const Eigen::Vector3d&, Eigen::Vector3d*)> f = t.clearance();
   const double h = t.heightField().height(3.0, 6.0);
   Eigen::Vector3d g;

@@ -9,16 +9,11 @@
 
 #include <Eigen/Core>
 
+#include "cliffhop/core/signed_distance.hpp"
 #include "cliffhop/dynamics/gravity.hpp"
 #include "cliffhop/dynamics/robot_params.hpp"
 
 namespace cliffhop::dynamics {
-
-/// Distance from a point to the terrain, for clearance along a hop arc.
-struct ClearanceQuery {
-  /// Signed distance from \p p_W to the terrain surface [m] (negative inside) and its gradient.
-  std::function<double(const Eigen::Vector3d& p_W, Eigen::Vector3d* gradient)> distance;
-};
 
 /// The constraints a hop's ends and arc must meet.
 struct HopLimits {
@@ -71,8 +66,9 @@ struct HopRequest {
   RobotParams robot{};
   GravityField gravity{GravityField::uniform(3.71)};
   HopLimits limits{};
-  /// Terrain clearance; empty means a flat vertical wall, the plane y = 0.
-  std::optional<ClearanceQuery> terrain{};
+  /// Signed distance to the terrain, for the clearance of the arc; empty means a flat vertical
+  /// wall, the plane y = 0.
+  std::optional<SignedDistance> terrain{};
 
   /// Take-off mass [kg].
   [[nodiscard]] double takeoffMass() const { return mass > 0.0 ? mass : robot.mass; }

@@ -24,7 +24,6 @@
 #include <Eigen/Core>
 
 #include "cliffhop/dynamics/tether_network.hpp"
-#include "cliffhop/terrain/microspine_model.hpp"
 
 namespace cliffhop::dynamics {
 
@@ -34,8 +33,8 @@ namespace cliffhop::dynamics {
 ///
 /// - With a finite \ref cone (hooks dragged down the wall, terrain's model): the load's
 ///   component along the wall must point down within the cone |F_x| <= cone (-F_z), and
-///   (-F_z) / shear + F_y / pull_off <= 1. Exactly terrain::holds() for a GripRating
-///   (\ref fromRating).
+///   (-F_z) / shear + F_y / pull_off <= 1. Exactly terrain::holds() for a GripRating of the
+///   same capacities and friction (tests/planner/test_terrain_sites.cpp checks it).
 /// - With an infinite cone (spines all round the sphere, some facing every direction along the
 ///   wall): |F_along the wall| / shear + F_y / pull_off <= 1, in any direction along the wall.
 struct GripCapacity {
@@ -44,10 +43,6 @@ struct GripCapacity {
   double pull_off{kInf};  ///< capacity out of the wall (+y) [N], >= 0
   double cone{kInf};      ///< tan of the half-angle of the cone about down [-]; inf: any
 
-  /// The grip terrain rates: shear_capacity, pull_off_capacity and its friction cone.
-  [[nodiscard]] static GripCapacity fromRating(const terrain::GripRating& rating) {
-    return {rating.shear_capacity, rating.pull_off_capacity, rating.friction};
-  }
   /// Spines all round: \p shear [N] in any direction along the wall, pull-off
   /// \p pull_off_fraction times it.
   [[nodiscard]] static GripCapacity isotropic(double shear, double pull_off_fraction) {

@@ -183,7 +183,7 @@ class ClimbProblem {
   ClimbRules rules_;
   SearchObjective objective_;
   StanceChecker checker_;
-  std::optional<dynamics::ClearanceQuery> clearance_;
+  std::optional<SignedDistance> clearance_;
   double z0_{0.0};
   double goal_z_{0.0};
   double per_metre_{0.0};

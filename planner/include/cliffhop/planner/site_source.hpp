@@ -45,7 +45,7 @@ class SiteSource {
   [[nodiscard]] std::optional<std::uint32_t> nearestUsable(const Eigen::Vector3d& p,
                                                            double radius) const;
   /// Terrain clearance for hop arcs; empty: the flat wall y = 0 of the hop optimiser.
-  [[nodiscard]] virtual std::optional<dynamics::ClearanceQuery> clearance() const = 0;
+  [[nodiscard]] virtual std::optional<SignedDistance> clearance() const = 0;
   /// Centre of a robot of radius \p radius [m] gripping site \p i [m]: out along the site's
   /// normal by the radius and the site's standoff (which is for the robot the source was made
   /// for).
@@ -67,9 +67,7 @@ class FlatWallSites final : public SiteSource {
   [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
   void near(const Eigen::Vector3d& p, double radius,
             std::vector<std::uint32_t>& out) const override;
-  [[nodiscard]] std::optional<dynamics::ClearanceQuery> clearance() const override {
-    return std::nullopt;
-  }
+  [[nodiscard]] std::optional<SignedDistance> clearance() const override { return std::nullopt; }
 
  private:
   double x0_, z0_, spacing_;

@@ -34,7 +34,7 @@ class TerrainSites final : public SiteSource {
   [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
   void near(const Eigen::Vector3d& p, double radius,
             std::vector<std::uint32_t>& out) const override;
-  [[nodiscard]] std::optional<dynamics::ClearanceQuery> clearance() const override;
+  [[nodiscard]] std::optional<SignedDistance> clearance() const override;
 
   [[nodiscard]] const terrain::Terrain& terrain() const { return *terrain_; }
 

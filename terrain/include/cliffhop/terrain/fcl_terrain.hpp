@@ -40,8 +40,8 @@ class FclTerrain {
   [[nodiscard]] double sphereDistance(const Eigen::Vector3d& c, double radius,
                                       Eigen::Vector3d* nearest = nullptr) const;
   /// Distance of a point to the nearest occupied voxel with its gradient (away from the
-  /// voxel), as a ClearanceFunction; -1 inside a voxel (unsigned otherwise, see above).
-  [[nodiscard]] ClearanceFunction clearance() const;
+  /// voxel), as a SignedDistance; -1 inside a voxel (unsigned otherwise, see above).
+  [[nodiscard]] SignedDistance clearance() const;
 
  private:
   struct Impl;

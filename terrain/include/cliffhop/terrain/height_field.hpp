@@ -19,12 +19,9 @@
 
 #include <Eigen/Core>
 
-namespace cliffhop::terrain {
+#include "cliffhop/core/signed_distance.hpp"
 
-/// The signature of a clearance query: signed distance of p_W to the terrain surface [m]
-/// (negative inside the rock) and, when \p gradient is not null, its gradient (a unit vector
-/// pointing away from the rock). Same as dynamics::ClearanceQuery::distance.
-using ClearanceFunction = std::function<double(const Eigen::Vector3d& p_W, Eigen::Vector3d*)>;
+namespace cliffhop::terrain {
 
 /// Height field y = h(x, z) on a regular grid; immutable after construction, safe to read
 /// from threads.
@@ -72,9 +69,9 @@ class HeightField {
   /// Whether a sphere of \p radius centred at \p c touches or enters the rock.
   [[nodiscard]] bool sphereCollides(const Eigen::Vector3d& c, double radius) const noexcept;
 
-  /// \ref signedDistance as a ClearanceFunction sharing \p field.
-  [[nodiscard]] static ClearanceFunction clearance(std::shared_ptr<const HeightField> field,
-                                                   double max_search = 2.0);
+  /// \ref signedDistance as a SignedDistance sharing \p field.
+  [[nodiscard]] static SignedDistance clearance(std::shared_ptr<const HeightField> field,
+                                                double max_search = 2.0);
 
   /// Bytes held.
   [[nodiscard]] std::size_t memoryBytes() const noexcept;

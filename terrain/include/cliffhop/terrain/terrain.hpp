@@ -88,8 +88,8 @@ class Terrain {
   }
 
   /// Signed distance to the surface with gradient, from the height field (the hop
-  /// optimiser's dynamics::ClearanceQuery::distance). Shares the height field.
-  [[nodiscard]] ClearanceFunction clearance(double max_search = 2.0) const;
+  /// optimiser's HopRequest::terrain). Shares the height field.
+  [[nodiscard]] SignedDistance clearance(double max_search = 2.0) const;
   /// Whether a sphere touches the rock (height field).
   [[nodiscard]] bool sphereCollides(const Eigen::Vector3d& c, double radius) const {
     return field_->sphereCollides(c, radius);
