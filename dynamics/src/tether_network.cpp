@@ -11,7 +11,13 @@
 
 namespace cliffhop::dynamics {
 
-TetherNetwork::TetherNetwork(const TetherParams& tethers,
+std::string StretchedTether::describe() const {
+  return "put robots " + std::to_string(a) + " and " + std::to_string(b) + " " +
+         formatNumber(length, 4) + " m apart, stretching their tether beyond max_length_m (" +
+         formatNumber(max_length) + " m)";
+}
+
+TetherNetwork::TetherNetwork(Unchecked, const TetherParams& tethers,
                              std::vector<Eigen::Vector3d> robot_positions)
     : params_(tethers), stance_(std::move(robot_positions)) {
   params_.validate();
@@ -28,19 +34,32 @@ TetherNetwork::TetherNetwork(const TetherParams& tethers,
   edges_ = resolveTetherEdges(params_, n);
   has_hub_ = std::any_of(edges_.begin(), edges_.end(),
                          [](const auto& e) { return e[0] == 0 || e[1] == 0; });
+}
+
+TetherNetwork::TetherNetwork(const TetherParams& tethers,
+                             std::vector<Eigen::Vector3d> robot_positions)
+    : TetherNetwork(Unchecked{}, tethers, std::move(robot_positions)) {
+  if (const auto t = stretchedTether()) throw InputError(t->describe(), "positions_m");
+}
+
+StanceNetwork TetherNetwork::atStance(const TetherParams& tethers,
+                                      std::vector<Eigen::Vector3d> robot_positions) {
+  StanceNetwork out;
+  TetherNetwork net(Unchecked{}, tethers, std::move(robot_positions));
+  out.stretched = net.stretchedTether();
+  if (!out.stretched) out.network.emplace(std::move(net));
+  return out;
+}
+
+std::optional<StretchedTether> TetherNetwork::stretchedTether() const {
   for (const auto& e : edges_) {
     if (e[0] == 0 || e[1] == 0) continue;
     const double d =
         (stance_[static_cast<std::size_t>(e[0] - 1)] - stance_[static_cast<std::size_t>(e[1] - 1)])
             .norm();
-    if (d > params_.max_length) {
-      throw InputError("put robots " + std::to_string(e[0]) + " and " + std::to_string(e[1]) + " " +
-                           formatNumber(d, 4) +
-                           " m apart, stretching their tether beyond max_length_m (" +
-                           formatNumber(params_.max_length) + " m)",
-                       "positions_m");
-    }
+    if (d > params_.max_length) return StretchedTether{e[0], e[1], d, params_.max_length};
   }
+  return std::nullopt;
 }
 
 std::vector<Eigen::Vector3d> TetherNetwork::stanceNodes() const {

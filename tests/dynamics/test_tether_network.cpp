@@ -82,6 +82,28 @@ TEST(TetherNetwork, StanceBeyondMaxLengthIsInvalid) {
   EXPECT_EQ(net.overStretched(nodes), std::vector<std::size_t>{0});
 }
 
+TEST(TetherNetwork, ACandidateStanceBeyondMaxLengthIsAnOutcome) {
+  const StanceNetwork far =
+      TetherNetwork::atStance(tethers(TetherTopology::kChain), P{{0, 0, 0}, {1, 0, 0}, {4, 0, 0}});
+  EXPECT_FALSE(far.network);
+  ASSERT_TRUE(far.stretched);
+  EXPECT_EQ(far.stretched->a, 2);
+  EXPECT_EQ(far.stretched->b, 3);
+  EXPECT_DOUBLE_EQ(far.stretched->length, 3.0);
+  EXPECT_EQ(far.stretched->describe(),
+            "put robots 2 and 3 3 m apart, stretching their tether beyond max_length_m (2.5 m)");
+  const StanceNetwork near =
+      TetherNetwork::atStance(tethers(TetherTopology::kChain), P{{0, 0, 0}, {2, 0, 0}});
+  EXPECT_FALSE(near.stretched);
+  ASSERT_TRUE(near.network);
+  EXPECT_EQ(near.network->edges().size(), 1u);
+  // A hub's tethers are the statics' to stretch, not the stance's.
+  EXPECT_TRUE(
+      TetherNetwork::atStance(tethers(TetherTopology::kStar), P{{0, 0, 0}, {4, 0, 0}}).network);
+  // Bad input is still an error.
+  EXPECT_THROW((void)TetherNetwork::atStance(tethers(TetherTopology::kStar), P{}), InputError);
+}
+
 TEST(TetherNetwork, BadInputNamesTheField) {
   EXPECT_THROW(TetherNetwork(tethers(TetherTopology::kStar), P{}), InputError);
   EXPECT_THROW(TetherNetwork(tethers(TetherTopology::kStar), P{{0, 0, NAN}}), InputError);

@@ -11,7 +11,9 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +43,20 @@ struct TetherForce {
   bool taut{false};     ///< L > L0
 };
 
+/// A tether between two robots that a stance stretches beyond its maximum length: robots that
+/// far apart are no stance of the formation.
+struct StretchedTether {
+  int a{0};                ///< one robot (1..N)
+  int b{0};                ///< the other (1..N)
+  double length{0.0};      ///< their distance [m]
+  double max_length{0.0};  ///< the tether's maximum length [m]
+
+  /// "put robots a and b d m apart, stretching their tether beyond max_length_m (l m)".
+  [[nodiscard]] std::string describe() const;
+};
+
+struct StanceNetwork;
+
 /// Tethers, nodes and the stance of a formation. A small value type.
 class TetherNetwork {
  public:
@@ -50,6 +66,12 @@ class TetherNetwork {
   /// stance that stretches a tether between two robots beyond max_length ("positions_m",
   /// naming the tether and its length).
   TetherNetwork(const TetherParams& tethers, std::vector<Eigen::Vector3d> robot_positions);
+
+  /// The network of a candidate stance, which robots too far apart may make no stance: as the
+  /// constructor, but a tether between two robots stretched beyond max_length is an outcome
+  /// (StanceNetwork::stretched), not an error. Throws InputError for the rest, bad input.
+  [[nodiscard]] static StanceNetwork atStance(const TetherParams& tethers,
+                                              std::vector<Eigen::Vector3d> robot_positions);
 
   /// Robots N.
   [[nodiscard]] int robots() const noexcept { return static_cast<int>(stance_.size()); }
@@ -93,10 +115,23 @@ class TetherNetwork {
       std::span<const Eigen::Vector3d> nodes) const;
 
  private:
+  struct Unchecked {};
+  // Everything the public constructor checks but the stretch of the robot-to-robot tethers.
+  TetherNetwork(Unchecked, const TetherParams& tethers,
+                std::vector<Eigen::Vector3d> robot_positions);
+  // The first robot-to-robot tether the stance stretches beyond max_length.
+  [[nodiscard]] std::optional<StretchedTether> stretchedTether() const;
+
   TetherParams params_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<Eigen::Vector3d> stance_;
   bool has_hub_{false};
+};
+
+/// A candidate stance's network, or why it has none.
+struct StanceNetwork {
+  std::optional<TetherNetwork> network;      ///< when no robot-to-robot tether is over-stretched
+  std::optional<StretchedTether> stretched;  ///< otherwise: the first that is
 };
 
 }  // namespace cliffhop::dynamics
