@@ -389,7 +389,7 @@ RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise
   RoundVerdict v;
   v.equilibrium_margin = v.contingency_margin = kInf;
   auto take = [&](const planner::StanceVerdict& sv) {
-    if (!sv.valid) {
+    if (!sv.valid()) {
       v.reason = sv.reason;
       v.limit = classify(sv.reason);
       return false;

@@ -729,7 +729,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
   if (stance.empty()) return false;
   const planner::StanceChecker checker(sn, sites, defaults.stance);
   const planner::StanceVerdict first = checker.check(stance, sn.robot.mass, 0);
-  if (!first.valid) {
+  if (!first.valid()) {
     why = "the start stance is not valid: " + first.reason;
     return false;
   }
@@ -738,7 +738,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
     dynamics::RobotMask hopping = 0;
     for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
     const planner::StanceVerdict before = checker.check(stance, sn.robot.mass, hopping);
-    if (!before.valid) {
+    if (!before.valid()) {
       why = "before the hop of robot" + std::string(g1 - g0 == 1 ? " " : "s ") +
             std::to_string(g0 + 1) + (g1 - g0 == 1 ? "" : "-" + std::to_string(g1)) + ": " +
             before.reason;
@@ -756,7 +756,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
       stance[ks] = *to;
     }
     const planner::StanceVerdict after = checker.check(stance, sn.robot.mass, 0);
-    if (!after.valid) {
+    if (!after.valid()) {
       why = "the stance after the hop is not valid: " + after.reason;
       return false;
     }

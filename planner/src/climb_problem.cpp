@@ -409,7 +409,7 @@ void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
 
 StanceVerdict ClimbProblem::arrive(std::span<const std::uint32_t> stance) const {
   StanceVerdict v = checker_.check(stance, mass(), 0);
-  if (!v.valid) reject(v.reason);
+  if (!v.valid()) reject(v.reason);
   return v;
 }
 
@@ -423,8 +423,18 @@ StanceVerdict ClimbProblem::leave(std::span<const std::uint32_t> stance,
   leave_stance_.assign(stance.begin(), stance.end());
   leave_mask_ = hopping;
   leave_cached_ = true;
-  if (!leave_verdict_.valid)
-    reject(leave_verdict_.reason.substr(0, leave_verdict_.reason.find(',')));
+  if (!leave_verdict_.valid()) {
+    switch (leave_verdict_.code) {
+      case StanceCode::kContingencyAnchorOverloaded:
+      case StanceCode::kContingencyOverStretched:
+      case StanceCode::kContingencyNoEquilibrium:
+        // Counted together, whichever robot lets go first.
+        reject(std::string(kContingencyWords));
+        break;
+      default:
+        reject(leave_verdict_.reason);
+    }
+  }
   return leave_verdict_;
 }
 

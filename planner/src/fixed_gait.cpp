@@ -66,7 +66,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
     plan.start_W.push_back(sites.robotCentre(site, s.robot.radius()));
   }
   const StanceVerdict first = checker.check(stance, s.robot.mass, 0);
-  if (!first.valid) {
+  if (!first.valid()) {
     out.status = PlanStatus::invalid_start;
     out.reason = "the start stance is not valid: " + first.reason;
     return out;
@@ -90,7 +90,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
       for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
       const double heaviest = *std::max_element(mass.begin(), mass.end());
       const StanceVerdict before = checker.check(stance, heaviest, hopping);
-      if (!before.valid) {
+      if (!before.valid()) {
         out.reason =
             "stuck at height " + formatNumber(lowest(), 4) + " m before the hop of " +
             (g1 - g0 == 1 ? "robot " + std::to_string(g0 + 1)
@@ -131,7 +131,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
       }
       const StanceVerdict after =
           checker.check(next, *std::max_element(mass.begin(), mass.end()), 0);
-      if (!after.valid) {
+      if (!after.valid()) {
         out.reason = "stuck at height " + formatNumber(lowest(), 4) +
                      " m: the stance after the hop is not valid: " + after.reason;
         plan.computeTotals();

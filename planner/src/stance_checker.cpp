@@ -2,12 +2,53 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
-#include "cliffhop/core/error.hpp"
 #include "cliffhop/dynamics/tether_catch.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
 
 namespace cliffhop::planner {
+
+const char* toString(StanceCode code) noexcept {
+  switch (code) {
+    case StanceCode::kValid:
+      return "valid";
+    case StanceCode::kUnusableSite:
+      return "unusable_site";
+    case StanceCode::kRobotsOverlap:
+      return "robots_overlap";
+    case StanceCode::kTetherOverStretched:
+      return "tether_over_stretched";
+    case StanceCode::kEquilibriumOverStretched:
+      return "equilibrium_over_stretched";
+    case StanceCode::kStaticsFailed:
+      return "statics_failed";
+    case StanceCode::kAnchorOverloaded:
+      return "anchor_overloaded";
+    case StanceCode::kContingencyAnchorOverloaded:
+      return "contingency_anchor_overloaded";
+    case StanceCode::kContingencyOverStretched:
+      return "contingency_over_stretched";
+    case StanceCode::kContingencyNoEquilibrium:
+      return "contingency_no_equilibrium";
+    case StanceCode::kCatchFailed:
+      return "catch_failed";
+    case StanceCode::kCatchAnchorOverloaded:
+      return "catch_anchor_overloaded";
+  }
+  return "valid";
+}
+
+namespace {
+
+StanceVerdict rejected(StanceCode code, std::string reason) {
+  StanceVerdict v;
+  v.code = code;
+  v.reason = std::move(reason);
+  return v;
+}
+
+}  // namespace
 
 StanceChecker::StanceChecker(const Scenario& scenario, const SiteSource& sites,
                              StanceOptions options)
@@ -22,13 +63,12 @@ std::vector<Eigen::Vector3d> StanceChecker::centres(std::span<const std::uint32_
 
 StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double mass,
                                    dynamics::RobotMask hopping) const {
-  StanceVerdict v;
   const int n = static_cast<int>(stance.size());
   const double g = scenario_.body.surface_gravity;
   for (int r = 0; r < n; ++r) {
     if (!sites_.site(stance[static_cast<std::size_t>(r)]).usable) {
-      v.reason = "robot " + std::to_string(r + 1) + " is on an unusable site";
-      return v;
+      return rejected(StanceCode::kUnusableSite,
+                      "robot " + std::to_string(r + 1) + " is on an unusable site");
     }
   }
   std::vector<Eigen::Vector3d> pos = centres(stance);
@@ -36,29 +76,30 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
     for (int b = a + 1; b < n; ++b) {
       if ((pos[static_cast<std::size_t>(a)] - pos[static_cast<std::size_t>(b)]).norm() <
           scenario_.robot.diameter) {
-        v.reason = "robots " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " overlap";
-        return v;
+        return rejected(StanceCode::kRobotsOverlap, "robots " + std::to_string(a + 1) + " and " +
+                                                        std::to_string(b + 1) + " overlap");
       }
     }
   }
   // A stance that stretches a robot-to-robot tether beyond its stop is not a stance.
-  std::optional<dynamics::TetherNetwork> net;
-  try {
-    net.emplace(scenario_.tethers, pos);
-  } catch (const InputError& e) {
-    v.reason = std::string("tethers: ") + e.detail();
-    return v;
+  // The scenario's tethers were checked when it was made: only the stance can be wrong here.
+  const dynamics::StanceNetwork at = dynamics::TetherNetwork::atStance(scenario_.tethers, pos);
+  if (at.stretched) {
+    return rejected(StanceCode::kTetherOverStretched, "tethers: " + at.stretched->describe());
   }
+  const dynamics::TetherNetwork& net = *at.network;
   std::vector<dynamics::GripCapacity> grips;
   grips.reserve(stance.size());
   for (std::uint32_t s : stance) grips.push_back(sites_.site(s).grip);
 
-  const dynamics::StaticsSolution eq =
-      dynamics::solveStatics(*net, dynamics::allRobots(n), mass, g);
+  const dynamics::StaticsSolution eq = dynamics::solveStatics(net, dynamics::allRobots(n), mass, g);
   if (eq.status != dynamics::StaticsStatus::kConverged) {
-    v.reason = std::string("equilibrium: ") + dynamics::toString(eq.status);
-    return v;
+    return rejected(eq.status == dynamics::StaticsStatus::kOverStretched
+                        ? StanceCode::kEquilibriumOverStretched
+                        : StanceCode::kStaticsFailed,
+                    std::string("equilibrium: ") + dynamics::toString(eq.status));
   }
+  StanceVerdict v;
   v.equilibrium_margin = std::numeric_limits<double>::infinity();
   for (int r = 0; r < n; ++r) {
     const double u =
@@ -66,15 +107,20 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
     v.equilibrium_margin =
         std::min(v.equilibrium_margin, u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
     if (u > 1.0) {
+      v.code = StanceCode::kAnchorOverloaded;
       v.reason = "robot " + std::to_string(r + 1) + "'s grip is overloaded in equilibrium";
       return v;
     }
   }
   v.contingency_margin = std::numeric_limits<double>::infinity();
   if (hopping != 0) {
-    const dynamics::CascadeResult c = dynamics::solveCascade(*net, hopping, grips, mass, g);
+    const dynamics::CascadeResult c = dynamics::solveCascade(net, hopping, grips, mass, g);
     if (c.status != dynamics::CascadeStatus::kStable || !c.release_order.empty()) {
-      v.reason = "contingency: if the hopping robots fail to grip, " +
+      v.code = !c.release_order.empty() ? StanceCode::kContingencyAnchorOverloaded
+               : c.status == dynamics::CascadeStatus::kOverStretched
+                   ? StanceCode::kContingencyOverStretched
+                   : StanceCode::kContingencyNoEquilibrium;
+      v.reason = std::string(kContingencyWords) + ", " +
                  (c.release_order.empty()
                       ? std::string(dynamics::toString(c.status))
                       : "robot " + std::to_string(c.release_order.front()) + " lets go");
@@ -87,8 +133,9 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
                                       u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
     }
     if (options_.dynamic_catch) {
-      const dynamics::CatchResult k = dynamics::simulateCatch(*net, hopping, mass, g);
+      const dynamics::CatchResult k = dynamics::simulateCatch(net, hopping, mass, g);
       if (k.status != dynamics::CatchStatus::kCaught) {
+        v.code = StanceCode::kCatchFailed;
         v.reason = std::string("dynamic catch: ") + dynamics::toString(k.status);
         return v;
       }
@@ -99,13 +146,13 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
         v.contingency_margin = std::min(
             v.contingency_margin, u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
         if (u > 1.0) {
+          v.code = StanceCode::kCatchAnchorOverloaded;
           v.reason = "dynamic catch: robot " + std::to_string(r + 1) + " is snatched off";
           return v;
         }
       }
     }
   }
-  v.valid = true;
   return v;
 }
 

@@ -56,7 +56,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   out.planner = o.planner;
   const auto t0 = std::chrono::steady_clock::now();
   StanceVerdict first = problem->arrive(start);
-  if (!first.valid) {
+  if (!first.valid()) {
     out.status = PlanStatus::invalid_start;
     out.reason = "the start stance is not valid: " + first.reason;
     return out;

@@ -254,7 +254,7 @@ TEST(ClimbPlanners, OmplsControlPlannersClimbAShortWallOnTheSameProblem) {
     const StanceChecker check(c.scenario, c.sites);
     for (std::size_t k = 1; k < r.path.size(); ++k) {
       ASSERT_EQ(r.path[k].robots.size(), 1U) << name;
-      EXPECT_TRUE(check.check(r.path[k].stance, 3.0, 0).valid) << name;
+      EXPECT_TRUE(check.check(r.path[k].stance, 3.0, 0).valid()) << name;
       const auto rs = static_cast<std::size_t>(r.path[k].robots[0]);
       EXPECT_TRUE(c.problem->hop(r.path[k - 1].stance[rs], r.path[k].stance[rs])) << name;
     }

@@ -46,7 +46,7 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
     for (std::size_t i = 0; i < r.path[k].stance.size(); ++i)
       moved += r.path[k].stance[i] != r.path[k - 1].stance[i];
     EXPECT_EQ(moved, 1);
-    EXPECT_TRUE(check.check(r.path[k].stance, 3.0, 0).valid);
+    EXPECT_TRUE(check.check(r.path[k].stance, 3.0, 0).valid());
   }
   const PlanResult plan =
       planFromSearch(w.scenario, w.sites, r, 5.0, "stance-search", "propellant");

@@ -26,7 +26,7 @@ StanceValidityChecker::StanceValidityChecker(const ob::SpaceInformationPtr& si)
 
 bool StanceValidityChecker::isValid(const ob::State* state) const {
   if (state->as<StanceStateSpace::StateType>()->refused) return false;
-  return space_->problem().arrive(space_->stance(state)).valid;
+  return space_->problem().arrive(space_->stance(state)).valid();
 }
 
 double StanceValidityChecker::clearance(const ob::State* state) const {
@@ -61,7 +61,7 @@ bool HopMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
     ++invalid_;
     return false;
   }
-  if (!p.leave(a, mask).valid || !p.arrive(b).valid) {
+  if (!p.leave(a, mask).valid() || !p.arrive(b).valid()) {
     ++invalid_;
     return false;
   }
