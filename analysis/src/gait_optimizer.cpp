@@ -52,17 +52,6 @@ class RoundSites final : public planner::SiteSource {
   std::vector<planner::PlannerSite> sites_;
 };
 
-/// What a stance checker's reason says failed (stance_checker.cpp's wording).
-GaitLimit classify(const std::string& reason) {
-  auto starts = [&](const char* p) { return reason.rfind(p, 0) == 0; };
-  if (starts("tethers:") || starts("equilibrium: over_stretched")) return GaitLimit::kTetherReach;
-  if (starts("equilibrium:")) return GaitLimit::kStatics;
-  if (reason.find("overloaded in equilibrium") != std::string::npos) return GaitLimit::kAnchorGrip;
-  if (starts("contingency:") || starts("dynamic catch:")) return GaitLimit::kContingency;
-  if (reason.find("overlap") != std::string::npos) return GaitLimit::kOverlap;
-  return GaitLimit::kStatics;
-}
-
 void checkOptions(const GaitSearchOptions& o) {
   auto positive = [](double v, const char* key, const char* unit) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -128,6 +117,7 @@ double objectiveFn(unsigned n, const double* x, double* grad, void* data) {
 struct RunBound {
   double rise{0.0};
   GaitLimit limit{GaitLimit::kNone};
+  planner::StanceCode code{planner::StanceCode::kValid};
   std::string reason;
   double contingency_margin{0.0};
 };
@@ -139,6 +129,7 @@ RunBound runBound(const planner::Scenario& s, double mass, int hop_at_once,
   RoundVerdict v = checkGaitRound(s, mass, o.rise_min, hop_at_once, o, contingency);
   if (!v.valid) {
     b.limit = v.limit;
+    b.code = v.code;
     b.reason = v.reason;
     return b;
   }
@@ -151,6 +142,7 @@ RunBound runBound(const planner::Scenario& s, double mass, int hop_at_once,
     if (!v.valid) {
       bad = d;
       b.limit = v.limit;
+      b.code = v.code;
       b.reason = v.reason;
       break;
     }
@@ -173,6 +165,7 @@ RunBound runBound(const planner::Scenario& s, double mass, int hop_at_once,
     } else {
       bad = mid;
       b.limit = v.limit;
+      b.code = v.code;
       b.reason = v.reason;
     }
   }
@@ -348,6 +341,30 @@ const char* toString(GaitLimit limit) noexcept {
   return "none";
 }
 
+GaitLimit limitOf(planner::StanceCode code) noexcept {
+  switch (code) {
+    case planner::StanceCode::kTetherOverStretched:
+    case planner::StanceCode::kEquilibriumOverStretched:
+      return GaitLimit::kTetherReach;
+    case planner::StanceCode::kAnchorOverloaded:
+      return GaitLimit::kAnchorGrip;
+    case planner::StanceCode::kContingencyAnchorOverloaded:
+    case planner::StanceCode::kContingencyOverStretched:
+    case planner::StanceCode::kContingencyNoEquilibrium:
+    case planner::StanceCode::kCatchFailed:
+    case planner::StanceCode::kCatchAnchorOverloaded:
+      return GaitLimit::kContingency;
+    case planner::StanceCode::kRobotsOverlap:
+      return GaitLimit::kOverlap;
+    case planner::StanceCode::kValid:
+      return GaitLimit::kNone;
+    case planner::StanceCode::kStaticsFailed:
+    case planner::StanceCode::kUnusableSite:
+      return GaitLimit::kStatics;
+  }
+  return GaitLimit::kStatics;
+}
+
 std::string describe(GaitLimit limit) {
   switch (limit) {
     case GaitLimit::kNone:
@@ -391,7 +408,8 @@ RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise
   auto take = [&](const planner::StanceVerdict& sv) {
     if (!sv.valid()) {
       v.reason = sv.reason;
-      v.limit = classify(sv.reason);
+      v.code = sv.code;
+      v.limit = limitOf(sv.code);
       return false;
     }
     v.equilibrium_margin = std::min(v.equilibrium_margin, sv.equilibrium_margin);
@@ -431,11 +449,13 @@ RiseBound riseBound(const planner::Scenario& s, double mass, int hop_at_once,
   const RunBound full = runBound(s, mass, hop_at_once, o, true);
   b.rise_max = full.rise;
   b.limit = full.limit;
+  b.code = full.code;
   b.reason = full.reason;
   b.contingency_margin = full.contingency_margin;
   const RunBound rest = runBound(s, mass, hop_at_once, o, false);
   b.rise_max_at_rest = rest.rise;
   b.limit_at_rest = rest.limit;
+  b.code_at_rest = rest.code;
   return b;
 }
 

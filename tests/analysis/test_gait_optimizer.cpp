@@ -182,6 +182,62 @@ TEST(GaitOptimizer, TheRiseBoundIsWhereTheStancesFail) {
   }
 }
 
+TEST(GaitOptimizer, TheLimitIsTheOneTheStanceCodeSays) {
+  const planner::Scenario paper = planner::defaultScenario();
+  GaitSearchOptions o;
+  for (int k = 1; k <= 3; ++k) {
+    const RiseBound b = riseBound(paper, 3.0, k, o);
+    EXPECT_NE(b.code, planner::StanceCode::kValid) << k;
+    EXPECT_EQ(b.limit, limitOf(b.code)) << k << " " << b.reason;
+    EXPECT_EQ(b.limit_at_rest, limitOf(b.code_at_rest)) << k;
+    const RoundVerdict beyond = checkGaitRound(paper, 3.0, b.rise_max + 2.0 * o.rise_tol, k, o);
+    EXPECT_EQ(beyond.limit, limitOf(beyond.code)) << k;
+  }
+
+  // Weak grips: a robot that slips pulls an anchor off.
+  GaitSearchOptions weak;
+  weak.wall_spines = 20.0;
+  const RiseBound w = riseBound(paper, 3.0, 1, weak);
+  EXPECT_EQ(w.code, planner::StanceCode::kContingencyAnchorOverloaded) << w.reason;
+  EXPECT_EQ(w.limit, GaitLimit::kContingency);
+
+  // Grips that hold anything, robots chained: robot 1 hops 1.5 m above robot 2 and their 3 m
+  // tether stops it.
+  planner::Scenario chained = paper;
+  chained.tethers.topology = dynamics::TetherTopology::kChain;
+  GaitSearchOptions strong;
+  strong.wall_spines = 1000.0;
+  const RiseBound c = riseBound(chained, 3.0, 1, strong);
+  EXPECT_EQ(c.code, planner::StanceCode::kTetherOverStretched) << c.reason;
+  EXPECT_EQ(c.limit, GaitLimit::kTetherReach);
+  EXPECT_NEAR(c.rise_max, 1.5, strong.rise_tol);
+  EXPECT_THAT(c.reason, HasSubstr("stretching their tether beyond max_length_m"));
+
+  // The margin asked for is no stance code: the stances are valid, the contingency limits.
+  GaitSearchOptions careful;
+  careful.contingency_margin_min = 100.0;
+  const RoundVerdict m = checkGaitRound(paper, 3.0, 1.0, 1, careful);
+  EXPECT_FALSE(m.valid);
+  EXPECT_EQ(m.code, planner::StanceCode::kValid);
+  EXPECT_EQ(m.limit, GaitLimit::kContingency);
+}
+
+TEST(GaitOptimizer, EveryStanceCodeHasItsLimit) {
+  using planner::StanceCode;
+  EXPECT_EQ(limitOf(StanceCode::kValid), GaitLimit::kNone);
+  EXPECT_EQ(limitOf(StanceCode::kTetherOverStretched), GaitLimit::kTetherReach);
+  EXPECT_EQ(limitOf(StanceCode::kEquilibriumOverStretched), GaitLimit::kTetherReach);
+  EXPECT_EQ(limitOf(StanceCode::kAnchorOverloaded), GaitLimit::kAnchorGrip);
+  for (StanceCode c : {StanceCode::kContingencyAnchorOverloaded,
+                       StanceCode::kContingencyOverStretched, StanceCode::kContingencyNoEquilibrium,
+                       StanceCode::kCatchFailed, StanceCode::kCatchAnchorOverloaded}) {
+    EXPECT_EQ(limitOf(c), GaitLimit::kContingency) << planner::toString(c);
+  }
+  EXPECT_EQ(limitOf(StanceCode::kRobotsOverlap), GaitLimit::kOverlap);
+  EXPECT_EQ(limitOf(StanceCode::kStaticsFailed), GaitLimit::kStatics);
+  EXPECT_EQ(limitOf(StanceCode::kUnusableSite), GaitLimit::kStatics);
+}
+
 TEST(GaitOptimizer, TheFixedGaitPlannerAgreesOnTheBound) {
   // The planner of the paper's gait (its own stance sequence on a 1 cm grid of sites, every hop
   // solved by Ipopt) climbs at a centimetre below the bound and is stopped a centimetre beyond.

@@ -38,6 +38,7 @@
 
 #include "cliffhop/analysis/budget.hpp"
 #include "cliffhop/planner/scenario.hpp"
+#include "cliffhop/planner/stance_checker.hpp"
 
 namespace cliffhop::analysis {
 
@@ -59,6 +60,11 @@ enum class GaitLimit {
 [[nodiscard]] const char* toString(GaitLimit limit) noexcept;
 /// One sentence saying what the limit means.
 [[nodiscard]] std::string describe(GaitLimit limit);
+/// The limit that a stance of a longer hop failing with \p code puts on the rise: tether reach
+/// for a tether stretched to its stop at the stance or in its equilibrium, anchor grip for an
+/// anchor overloaded in equilibrium, contingency for every failure of the hopping robots'
+/// slip (statics or dynamic catch), overlap, and statics for the rest; none for kValid.
+[[nodiscard]] GaitLimit limitOf(planner::StanceCode code) noexcept;
 
 /// What the search may vary and how the stances are checked.
 struct GaitSearchOptions {
@@ -81,8 +87,11 @@ struct GaitSearchOptions {
 /// checks the whole climb.
 struct RoundVerdict {
   bool valid{false};
-  std::string reason;                 ///< the stance checker's, for the first invalid stance
-  GaitLimit limit{GaitLimit::kNone};  ///< what that reason is
+  std::string reason;  ///< the stance checker's, for the first invalid stance
+  /// The stance checker's code for it; kValid when every stance is valid but a contingency
+  /// margin is below contingency_margin_min.
+  planner::StanceCode code{planner::StanceCode::kValid};
+  GaitLimit limit{GaitLimit::kNone};  ///< what stops the round: limitOf(code), or contingency
   double equilibrium_margin{0.0};     ///< smallest over the round's stances [-]
   double contingency_margin{0.0};     ///< smallest over the round's hops [-]
 };
@@ -102,11 +111,14 @@ struct RiseBound {
   double rise_max{0.0};               ///< longest valid rise [m]; 0 when not even rise_min is
   GaitLimit limit{GaitLimit::kNone};  ///< what fails just beyond it
   std::string reason;                 ///< the stance checker's words just beyond it
-  double contingency_margin{0.0};     ///< smallest contingency margin of a round at rise_max
+  /// The stance checker's code just beyond it (RoundVerdict::code); kValid at the rise cap.
+  planner::StanceCode code{planner::StanceCode::kValid};
+  double contingency_margin{0.0};  ///< smallest contingency margin of a round at rise_max
   /// The same bound with the stances checked at rest only (no slip): how far the tethers and
   /// the anchors alone would let the hops go [m]; >= rise_max.
   double rise_max_at_rest{0.0};
   GaitLimit limit_at_rest{GaitLimit::kNone};  ///< what fails just beyond rise_max_at_rest
+  planner::StanceCode code_at_rest{planner::StanceCode::kValid};  ///< its stance code
 };
 
 /// The rise bound of \p hop_at_once robots at a time (see the file comment), robots of
