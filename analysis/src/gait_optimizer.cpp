@@ -406,8 +406,7 @@ RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise
   };
   for (int g0 = 0; g0 < n; g0 += hop_at_once) {
     const int g1 = std::min(n, g0 + hop_at_once);
-    dynamics::RobotMask hopping = 0;
-    for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
+    const dynamics::RobotMask hopping = dynamics::robotRange(g0, g1);
     if (!take(checker.check(stance, mass, contingency ? hopping : 0))) return v;
     for (int k = g0; k < g1; ++k) {
       stance[static_cast<std::size_t>(k)] += static_cast<std::uint32_t>(n);

@@ -76,7 +76,7 @@ const dynamics::TetherNetwork& TetherLoadModel::network(int robots) const {
   return *fm.network;
 }
 
-std::vector<double> TetherLoadModel::anchorLoads(int robots, FailingSet failing) const {
+std::vector<double> TetherLoadModel::anchorLoads(int robots, dynamics::RobotMask failing) const {
   const dynamics::TetherNetwork& net = network(robots);
   const dynamics::RobotMask all = dynamics::allRobots(robots);
   const dynamics::RobotMask anchored = all & ~failing;

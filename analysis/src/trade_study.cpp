@@ -735,8 +735,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
   }
   for (int g0 = 0; g0 < n; g0 += hop_at_once) {
     const int g1 = std::min(n, g0 + hop_at_once);
-    dynamics::RobotMask hopping = 0;
-    for (int k = g0; k < g1; ++k) hopping |= dynamics::RobotMask{1} << k;
+    const dynamics::RobotMask hopping = dynamics::robotRange(g0, g1);
     const planner::StanceVerdict before = checker.check(stance, sn.robot.mass, hopping);
     if (!before.valid) {
       why = "before the hop of robot" + std::string(g1 - g0 == 1 ? " " : "s ") +

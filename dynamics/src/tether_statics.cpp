@@ -301,7 +301,7 @@ CascadeResult solveCascade(const TetherNetwork& net, RobotMask failing,
       if (!contains(anchored, r)) continue;
       const auto i = static_cast<std::size_t>(r);
       out.utilisation[i] = grips[i].utilisation(out.final_state.wall_forces[i]);
-      if (!(out.utilisation[i] <= 1.0)) newly |= RobotMask{1} << r;
+      if (!(out.utilisation[i] <= 1.0)) newly |= robotBit(r);
     }
     if (newly == 0) {
       out.status = CascadeStatus::kStable;

@@ -35,7 +35,7 @@ TEST(TetherLoadModel, TwoRobotsHoldTwoWeightsLikeTheSharedModel) {
   const planner::Scenario s = planner::defaultScenario();
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(m.name(), "tethered");
-  for (FailingSet f : {FailingSet{0b01}, FailingSet{0b10}}) {
+  for (dynamics::RobotMask f : {dynamics::RobotMask{0b01}, dynamics::RobotMask{0b10}}) {
     const auto loads = m.anchorLoads(2, f);
     ASSERT_EQ(loads.size(), 1u);
     EXPECT_NEAR(loads[0], 2.0 * kW, 1e-9) << f;

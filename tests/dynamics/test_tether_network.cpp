@@ -95,5 +95,18 @@ TEST(TetherNetwork, BadInputNamesTheField) {
   }
 }
 
+TEST(RobotMask, BitsRangesAndMembership) {
+  EXPECT_EQ(robotBit(0), RobotMask{0b1});
+  EXPECT_EQ(robotBit(3), RobotMask{0b1000});
+  EXPECT_EQ(allRobots(4), RobotMask{0b1111});
+  EXPECT_EQ(allRobots(32), ~RobotMask{0});
+  EXPECT_EQ(robotRange(1, 3), RobotMask{0b0110});
+  EXPECT_EQ(robotRange(0, 4), allRobots(4));
+  EXPECT_EQ(robotRange(2, 2), RobotMask{0});
+  EXPECT_EQ(robotRange(3, 1), RobotMask{0});
+  EXPECT_TRUE(contains(robotRange(1, 3), 2));
+  EXPECT_FALSE(contains(robotRange(1, 3), 3));
+}
+
 }  // namespace
 }  // namespace cliffhop::dynamics

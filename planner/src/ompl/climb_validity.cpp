@@ -12,7 +12,7 @@ dynamics::RobotMask movedRobots(std::span<const std::uint32_t> a, std::span<cons
   count = 0;
   for (std::size_t r = 0; r < a.size(); ++r) {
     if (a[r] != b[r]) {
-      mask |= dynamics::RobotMask{1} << r;
+      mask |= dynamics::robotBit(static_cast<int>(r));
       ++count;
     }
   }

@@ -3,10 +3,10 @@
 /// The probability that a formation falls when some of its robots fail to grip (paper Sec. IV,
 /// Figs. 12–13), estimated by Monte Carlo over the spine capacities.
 ///
-/// A trial: N robots, k of them (a failing set F) not gripping; each of the N - k anchored
-/// robots engages S spines whose capacities are drawn independently. The loads the anchors
-/// must hold depend only on the formation and on F, not on the draws, so a \ref LoadModel
-/// computes them once per failing set and each trial only draws capacities:
+/// A trial: N robots, k of them (a failing set F, a dynamics::RobotMask) not gripping; each of
+/// the N - k anchored robots engages S spines whose capacities are drawn independently. The
+/// loads the anchors must hold depend only on the formation and on F, not on the draws, so a
+/// \ref LoadModel computes them once per failing set and each trial only draws capacities:
 ///
 /// - a *pooled* model gives one requirement for all anchors together: the formation falls
 ///   when the sum of the (N - k) S spine capacities is below it. The paper's `shared` model
@@ -38,12 +38,10 @@
 #include <vector>
 
 #include "cliffhop/core/progress.hpp"
+#include "cliffhop/dynamics/tether_network.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::analysis {
-
-/// Robots that fail to grip, one bit per robot: bit i set when robot i (0-based) does not grip.
-using FailingSet = std::uint32_t;
 
 /// Trials per block of a row (each block has its own generator). Part of the reproducibility
 /// contract: changing it changes the counts a seed gives.
@@ -65,7 +63,8 @@ class LoadModel {
   /// in a formation of \p robots: a pooled model returns one value; a per-anchor model returns
   /// one per anchored robot, in increasing robot index. +infinity means the formation cannot
   /// be held at all by those anchors.
-  [[nodiscard]] virtual std::vector<double> anchorLoads(int robots, FailingSet failing) const = 0;
+  [[nodiscard]] virtual std::vector<double> anchorLoads(int robots,
+                                                        dynamics::RobotMask failing) const = 0;
 };
 
 /// The paper's model: the N - k anchors together hold the weight N m g of the whole formation,
@@ -76,7 +75,8 @@ class SharedLoadModel final : public LoadModel {
   SharedLoadModel(double robot_mass, double gravity);
   [[nodiscard]] std::string name() const override { return "shared"; }
   [[nodiscard]] bool pooled() const override { return true; }
-  [[nodiscard]] std::vector<double> anchorLoads(int robots, FailingSet failing) const override;
+  [[nodiscard]] std::vector<double> anchorLoads(int robots,
+                                                dynamics::RobotMask failing) const override;
   /// The weight of one robot, m g [N].
   [[nodiscard]] double robotWeight() const noexcept { return mass_ * gravity_; }
 
@@ -86,7 +86,8 @@ class SharedLoadModel final : public LoadModel {
 };
 
 /// A load model from a function, for models computed elsewhere and for tests.
-using AnchorLoadFunction = std::function<std::vector<double>(int robots, FailingSet failing)>;
+using AnchorLoadFunction =
+    std::function<std::vector<double>(int robots, dynamics::RobotMask failing)>;
 
 /// \ref LoadModel over an \ref AnchorLoadFunction.
 class FunctionLoadModel final : public LoadModel {
@@ -95,7 +96,8 @@ class FunctionLoadModel final : public LoadModel {
       : name_(std::move(name)), pooled_(pooled), loads_(std::move(loads)) {}
   [[nodiscard]] std::string name() const override { return name_; }
   [[nodiscard]] bool pooled() const override { return pooled_; }
-  [[nodiscard]] std::vector<double> anchorLoads(int robots, FailingSet failing) const override {
+  [[nodiscard]] std::vector<double> anchorLoads(int robots,
+                                                dynamics::RobotMask failing) const override {
     return loads_(robots, failing);
   }
 
@@ -220,7 +222,7 @@ struct WilsonInterval {
 [[nodiscard]] std::vector<CriticalSpines> criticalSpines(std::span<const FailureRow> rows);
 
 /// The failing sets of k among N robots, in increasing bit-mask order (C(N, k) of them).
-[[nodiscard]] std::vector<FailingSet> failingSets(int robots, int failing);
+[[nodiscard]] std::vector<dynamics::RobotMask> failingSets(int robots, int failing);
 
 /// Estimate every row of \p options under \p model. Throws InputError for bad options, and
 /// std::invalid_argument when \p model returns a load vector of the wrong size or a NaN.

@@ -78,7 +78,8 @@ class TetherLoadModel final : public LoadModel {
   [[nodiscard]] bool pooled() const override { return false; }
   /// Equivalent shear loads [N] of the anchors (robots not in \p failing, increasing index).
   /// Throws InputError (key "robots") when the scenario has no valid network of \p robots.
-  [[nodiscard]] std::vector<double> anchorLoads(int robots, FailingSet failing) const override;
+  [[nodiscard]] std::vector<double> anchorLoads(int robots,
+                                                dynamics::RobotMask failing) const override;
 
   /// The grip of unit shear capacity whose utilisation is the equivalent shear load.
   [[nodiscard]] const dynamics::GripCapacity& unitGrip() const noexcept { return unit_grip_; }
