@@ -1,7 +1,10 @@
 #include "cli.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <iostream>
+#include <set>
+#include <string_view>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
@@ -101,5 +104,53 @@ void Table::print(std::ostream& out, std::size_t max_last) const {
 }
 
 void printJson(const nlohmann::ordered_json& j) { std::cout << j.dump(2) << '\n'; }
+
+std::vector<int> parseIntList(const std::string& text, const std::string& option,
+                              const IntListLimits& limits) {
+  const std::string expect = "must be a range a-b or a list a,b,c of whole numbers, got '";
+  const auto number = [&](std::string_view item) {
+    int v = 0;
+    const char* end = item.data() + item.size();
+    auto [ptr, ec] = std::from_chars(item.data(), end, v);
+    if (item.empty() || ec != std::errc{} || ptr != end) {
+      throw InputError(expect + text + "'", option);
+    }
+    return v;
+  };
+  std::vector<int> out;
+  if (text.empty()) throw InputError(expect + "'", option);
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item(text.data() + start, comma - start);
+    const std::size_t dash = item.find('-', 1);  // a leading '-' is a sign, left to the checks
+    if (dash == std::string_view::npos) {
+      out.push_back(number(item));
+    } else {
+      const int a = number(item.substr(0, dash));
+      const int b = number(item.substr(dash + 1));
+      if (a > b) {
+        throw InputError("range '" + std::string(item) + "' runs backwards (write " +
+                             std::to_string(b) + "-" + std::to_string(a) + ")",
+                         option);
+      }
+      if (std::int64_t{b} - std::int64_t{a} > limits.max_span) {
+        throw InputError("range '" + std::string(item) + "' is too long", option);
+      }
+      for (int v = a; v <= b; ++v) out.push_back(v);
+    }
+    if (out.size() > limits.max_values) throw InputError("names too many values", option);
+    start = comma + 1;
+  }
+  if (limits.distinct) {
+    std::set<int> seen;
+    for (int v : out) {
+      if (!seen.insert(v).second) {
+        throw InputError("names " + std::to_string(v) + " twice, got '" + text + "'", option);
+      }
+    }
+  }
+  return out;
+}
 
 }  // namespace cliffhop::app

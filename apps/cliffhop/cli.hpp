@@ -2,7 +2,10 @@
 // Shared pieces of the cliffhop subcommands: exit codes, the --scenario and --json options,
 // tables for people and JSON for scripts.
 
+#include <cstddef>
+#include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +55,20 @@ void applyRobotOverrides(const RobotOverrides& o, planner::Scenario& s);
 /// A number given on the command line: finite and within \p bounds, else InputError naming
 /// the option (e.g. "--rise").
 void checkOption(const char* option, double value, const Bounds& bounds, const char* unit);
+
+/// What a list of whole numbers on the command line may name.
+struct IntListLimits {
+  std::int64_t max_span{100000};  ///< largest b - a of a range a-b
+  std::size_t max_values{std::numeric_limits<std::size_t>::max()};  ///< most values in all
+  bool distinct{false};                                             ///< refuse a value named twice
+};
+
+/// "2-6", "1,3,5" or a mix ("1-3,8") as the list of whole numbers it names, in order (a leading
+/// '-' of an item is a sign). Throws InputError naming \p option and quoting \p text for a
+/// malformed item, a range that runs backwards or is too long, too many values, or (when
+/// \p limits asks for distinct values) a value named twice.
+[[nodiscard]] std::vector<int> parseIntList(const std::string& text, const std::string& option,
+                                            const IntListLimits& limits = {});
 
 /// A table for people: left-aligned text columns, right-aligned numbers.
 class Table {

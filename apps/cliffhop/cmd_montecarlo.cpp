@@ -3,7 +3,6 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <iostream>
@@ -26,50 +25,8 @@ namespace cliffhop::app {
 
 namespace {
 
-constexpr std::size_t kMaxListLength = 100000;
-
-int parseInt(std::string_view text, const std::string& option, const std::string& whole) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc{} || ptr != end) {
-    throw InputError("must be a range a-b or a list a,b,c of whole numbers, got '" + whole + "'",
-                     option);
-  }
-  return value;
-}
-
-/// "2-6", "1,3,5" or a mix ("1-3,8") as the list of integers it names.
-std::vector<int> parseList(const std::string& text, const std::string& option) {
-  std::vector<int> out;
-  if (text.empty()) {
-    throw InputError("must be a range a-b or a list a,b,c of whole numbers, got ''", option);
-  }
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string_view item(text.data() + start, comma - start);
-    const std::size_t dash = item.find('-', 1);  // a leading '-' is a sign, left to the checks
-    if (dash == std::string_view::npos) {
-      out.push_back(parseInt(item, option, text));
-    } else {
-      const int a = parseInt(item.substr(0, dash), option, text);
-      const int b = parseInt(item.substr(dash + 1), option, text);
-      if (a > b) {
-        throw InputError("range '" + std::string(item) + "' runs backwards (write " +
-                             std::to_string(b) + "-" + std::to_string(a) + ")",
-                         option);
-      }
-      if (static_cast<std::size_t>(b - a) >= kMaxListLength) {
-        throw InputError("range '" + std::string(item) + "' is too long", option);
-      }
-      for (int v = a; v <= b; ++v) out.push_back(v);
-    }
-    if (out.size() > kMaxListLength) throw InputError("names too many values", option);
-    start = comma + 1;
-  }
-  return out;
-}
+/// The lists of --robots, --failing and --spines: ranges up to 100000 values long.
+constexpr IntListLimits kListLimits{.max_span = 99999, .max_values = 100000};
 
 std::string csvOf(const analysis::MonteCarloResult& r) {
   std::ostringstream out;
@@ -176,9 +133,9 @@ Runner addMonteCarloCommand(CLI::App& app) {
       scenario.body = *body;
     }
     analysis::MonteCarloOptions mc = analysis::monteCarloOptionsFor(scenario);
-    mc.robots = parseList(opts->robots, "--robots");
-    mc.failing = parseList(opts->failing, "--failing");
-    mc.spines = parseList(opts->spines, "--spines");
+    mc.robots = parseIntList(opts->robots, "--robots", kListLimits);
+    mc.failing = parseIntList(opts->failing, "--failing", kListLimits);
+    mc.spines = parseIntList(opts->spines, "--spines", kListLimits);
     mc.trials = opts->trials;
     mc.seed = opts->seed;
     mc.threads = opts->threads;

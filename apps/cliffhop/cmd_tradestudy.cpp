@@ -4,14 +4,12 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -25,46 +23,8 @@
 namespace cliffhop::app {
 namespace {
 
-/// "2-8", "1,2" or a mix ("2-4,6") as the list of whole numbers it names.
-std::vector<int> parseIntList(const std::string& text, const std::string& option) {
-  const std::string expect = "must be a range a-b or a list a,b,c of whole numbers, got '";
-  auto number = [&](std::string_view s) {
-    int v = 0;
-    const char* end = s.data() + s.size();
-    auto [ptr, ec] = std::from_chars(s.data(), end, v);
-    if (s.empty() || ec != std::errc{} || ptr != end) throw InputError(expect + text + "'", option);
-    return v;
-  };
-  std::vector<int> out;
-  if (text.empty()) throw InputError(expect + "'", option);
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string_view item(text.data() + start, comma - start);
-    const std::size_t dash = item.find('-', 1);
-    if (dash == std::string_view::npos) {
-      out.push_back(number(item));
-    } else {
-      const int a = number(item.substr(0, dash));
-      const int b = number(item.substr(dash + 1));
-      if (a > b) {
-        throw InputError("range '" + std::string(item) + "' runs backwards (write " +
-                             std::to_string(b) + "-" + std::to_string(a) + ")",
-                         option);
-      }
-      if (b - a > 100) throw InputError("range '" + std::string(item) + "' is too long", option);
-      for (int v = a; v <= b; ++v) out.push_back(v);
-    }
-    start = comma + 1;
-  }
-  std::set<int> seen;
-  for (int v : out) {
-    if (!seen.insert(v).second) {
-      throw InputError("names " + std::to_string(v) + " twice, got '" + text + "'", option);
-    }
-  }
-  return out;
-}
+/// The lists of --robots and --hop-at-once: short ranges, each value once.
+constexpr IntListLimits kListLimits{.max_span = 100, .distinct = true};
 
 std::string dashed(std::string_view key) {
   std::string s(key);
@@ -292,7 +252,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
 
   return [o, sub]() {
     const planner::Scenario scenario = resolveScenario(o->common);
-    const std::vector<int> robots = parseIntList(o->robots, "--robots");
+    const std::vector<int> robots = parseIntList(o->robots, "--robots", kListLimits);
     for (int r : robots) {
       if (r < 2 || r > 8) {
         throw InputError("must be in 2-8, got " + std::to_string(r), "--robots");
@@ -302,7 +262,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
       throw InputError("must name at least two formation sizes to compare, got '" + o->robots + "'",
                        "--robots");
     }
-    const std::vector<int> hop = parseIntList(o->hop_at_once, "--hop-at-once");
+    const std::vector<int> hop = parseIntList(o->hop_at_once, "--hop-at-once", kListLimits);
     for (int n : hop) {
       if (n < 1 || n > 7) {
         throw InputError("must be in 1-7 (someone must stay anchored), got " + std::to_string(n),
