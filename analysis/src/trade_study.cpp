@@ -13,6 +13,7 @@
 
 #include "cliffhop/analysis/montecarlo.hpp"
 #include "cliffhop/analysis/tether_load_model.hpp"
+#include "cliffhop/core/check_fields.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
@@ -29,27 +30,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kFlatTol = 1e-12;  // relative: a characteristic this flat does not discriminate
-
-/// Checks every declared field against its declared range (options set in code, not read).
-class BoundsChecker {
- public:
-  void number(std::string_view key, double x, const Bounds& b, std::string_view unit,
-              std::string_view) const {
-    if (!b.contains(x)) {
-      const std::string u = (unit == "-" || unit.empty()) ? "" : " " + std::string(unit);
-      throw InputError("must be " + b.describe() + u + ", got " + formatNumber(x),
-                       std::string(key));
-    }
-  }
-  void integer(std::string_view key, int x, const IntBounds& b, std::string_view) const {
-    if (!b.contains(x)) {
-      throw InputError("must be " + b.describe() + ", got " + std::to_string(x), std::string(key));
-    }
-  }
-  void flag(std::string_view, bool, std::string_view) const {}
-  template <class E>
-  void choice(std::string_view, const E&, std::span<const Choice<E>>, std::string_view) const {}
-};
 
 /// Rows of the option table, with each field's range.
 class OptionTableWriter {
@@ -173,8 +153,7 @@ double longestTether(const dynamics::TetherParams& tethers,
 // ---- Options ---------------------------------------------------------------------------------
 
 void TradeStudyOptions::validate() const {
-  BoundsChecker check;
-  describe(*this, check);
+  checkFields(*this);
   if (overlaps != OverlapModel::kFixed && overlap_count != 0) {
     throw InputError("is only read with overlaps: fixed; remove it or set overlaps: fixed",
                      "overlap_count");

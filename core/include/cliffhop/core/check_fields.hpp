@@ -24,9 +24,9 @@ class FieldChecker {
   void number(std::string_view key, const double& x, const Bounds& b, std::string_view unit,
               std::string_view /*doc*/) const {
     if (!b.contains(x)) {
-      throw InputError(
-          "must be " + b.describe() + " " + std::string(unit) + ", got " + formatNumber(x),
-          name(key));
+      // No unit for a dimensionless field ("-"), as the scenario reader words it.
+      const std::string u = (unit == "-" || unit.empty()) ? "" : " " + std::string(unit);
+      throw InputError("must be " + b.describe() + u + ", got " + formatNumber(x), name(key));
     }
   }
   void integer(std::string_view key, const int& x, const IntBounds& b,
