@@ -58,8 +58,8 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     const auto sites = terrain_.sites(s, request.goal_height_m, 0.05);
     planner::SearchOptions so;
     so.planner = request.plannerName();
-    so.hop_at_once = request.hop_at_once;
-    so.stance.dynamic_catch = request.dynamic_catch;
+    so.rules.hop_at_once = request.hop_at_once;
+    so.rules.stance.dynamic_catch = request.dynamic_catch;
     so.time_limit = request.time_limit_s;
     so.horizon = request.horizon_m;
     so.heuristic_weight = request.heuristic_weight;

@@ -27,14 +27,8 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   if (!(o.time_limit >= 0.0)) {
     throw InputError("must be >= 0, got " + formatNumber(o.time_limit), "plan.time_limit_s");
   }
-  ClimbRules rules;
-  rules.reach = o.reach;
-  rules.min_rise = o.min_rise;
-  rules.candidates_per_robot = o.candidates_per_robot;
-  rules.lowest_robots = std::max(o.lowest_robots, o.hop_at_once);
-  rules.hop_at_once = o.hop_at_once;
-  rules.stance = o.stance;
-  rules.banned_hops = o.banned_hops;
+  ClimbRules rules = o.rules;
+  rules.lowest_robots = std::max(rules.lowest_robots, rules.hop_at_once);
   auto problem =
       std::make_shared<const ClimbProblem>(s, sites, costs, start, goal_height, rules, o.objective);
   ompl_climb::ClimbSetup setup(problem);
@@ -241,7 +235,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     // Ban the hop and go on from a few steps before it (the stance just before may have no
     // other way on), dropping the hops planned since.
     const auto r = static_cast<std::size_t>(robot);
-    o.banned_hops.push_back(hopKey(found.path[failed - 1].stance[r], found.path[failed].stance[r]));
+    o.rules.banned_hops.push_back(
+        hopKey(found.path[failed - 1].stance[r], found.path[failed].stance[r]));
     const std::size_t back = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
     plan.hops.resize(before[back].hops);
     mass = before[back].mass;

@@ -265,7 +265,7 @@ TEST(ClimbPlanners, OmplsControlPlannersClimbAShortWallOnTheSameProblem) {
 TEST(ClimbPlanners, TwoRobotsHopTogetherWhenAsked) {
   const Climb c(2.0);
   SearchOptions o;
-  o.hop_at_once = 2;
+  o.rules.hop_at_once = 2;
   const SearchResult r =
       searchStances(c.scenario, c.sites, marsTable(), c.problem->start(), 2.0, o);
   ASSERT_TRUE(r.solved()) << r.reason;

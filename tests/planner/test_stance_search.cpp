@@ -74,7 +74,7 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
   const auto ru = static_cast<std::size_t>(r);
   const std::uint64_t first = hopKey(free.path[0].stance[ru], free.path[1].stance[ru]);
   SearchOptions banned = o;
-  banned.banned_hops = {first};
+  banned.rules.banned_hops = {first};
   const SearchResult again = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, banned);
   ASSERT_TRUE(again.solved()) << again.reason;
   for (std::size_t k = 1; k < again.path.size(); ++k) {

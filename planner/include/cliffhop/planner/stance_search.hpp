@@ -31,17 +31,12 @@ struct SearchOptions {
   double time_limit{0.0};  ///< give up after this long [s]; 0: 1e6 s for stance-search, 10 s else
   double heuristic_weight{3.0};  ///< w of weighted A*: a segment costs at most w times the best
   double horizon{4.0};           ///< progress per committed segment [m]; 0: all at once
-  double reach{1.8};             ///< farthest hop considered [m]
-  double min_rise{0.3};          ///< least progress a hop must make [m] (no sideways shuffles)
-  int candidates_per_robot{8};   ///< sites tried per robot and expansion, best first
-  /// Only the robots farthest from the goal may hop (a climbing formation keeps together, and
-  /// the search stays narrow enough for climbs of hundreds of hops).
-  int lowest_robots{2};
-  int hop_at_once{1};                 ///< robots hopping together (1: one at a time)
   std::size_t max_expansions{20000};  ///< stances a segment may expand before it gives up
-  StanceOptions stance{};
-  /// Hops not to take (hopKey(from, to)): those whose exact solve failed.
-  std::vector<std::uint64_t> banned_hops{};
+  /// The rules of the moves: reach, least rise, candidates, which robots may hop and how many
+  /// together, the stance rules and the hops not to take. The search lets at least
+  /// rules.hop_at_once of the robots farthest from the goal hop (rules.lowest_robots is
+  /// raised to it).
+  ClimbRules rules{};
 };
 
 /// A stance and the hops into it.
