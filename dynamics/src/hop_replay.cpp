@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cliffhop/core/constants.hpp"
+#include "cliffhop/dynamics/integrator.hpp"
 #include "cliffhop/dynamics/thrust_follower.hpp"
 
 namespace cliffhop::dynamics {

@@ -8,6 +8,7 @@
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/integrator.hpp"
 
 namespace cliffhop::dynamics {
 

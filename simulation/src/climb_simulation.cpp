@@ -10,6 +10,7 @@
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/formation_tethers.hpp"
 #include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/dynamics/integrator.hpp"
 #include "cliffhop/dynamics/robot_model.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
 #include "cliffhop/dynamics/thrust_follower.hpp"

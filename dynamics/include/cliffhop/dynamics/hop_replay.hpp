@@ -10,7 +10,7 @@
 
 #include "cliffhop/dynamics/hop_request.hpp"
 #include "cliffhop/dynamics/hop_solution.hpp"
-#include "cliffhop/dynamics/integrator.hpp"
+#include "cliffhop/dynamics/integrator_options.hpp"
 #include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/dynamics/robot_model.hpp"
 

@@ -3,7 +3,8 @@
 /// The inline ODE integrators of cliffhop: fixed-step classic Runge–Kutta 4 (Rk4) and the
 /// adaptive Dormand–Prince 5(4) pair (Dopri5) with dense output and event location, as in
 /// Hairer, Nørsett & Wanner, "Solving Ordinary Differential Equations I" (2nd ed.), II.4–II.6
-/// and their code DOPRI5.
+/// and their code DOPRI5. Their options are in integrator_options.hpp (for the structs that
+/// hold them without integrating), the step-size controller's power in controller_power.hpp.
 ///
 /// States are Eigen column vectors of doubles (see ode_state.hpp); with a fixed size
 /// `Eigen::Matrix<double, N, 1>` no step allocates. A right-hand side is any callable
@@ -21,7 +22,6 @@
 /// \endcode
 
 #include <algorithm>
-#include <bit>
 #include <cassert>
 #include <cmath>
 #include <concepts>
@@ -29,7 +29,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -38,9 +37,11 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
+#include "cliffhop/dynamics/controller_power.hpp"
 #include "cliffhop/dynamics/dense_output.hpp"
 #include "cliffhop/dynamics/dopri5_tableau.hpp"
 #include "cliffhop/dynamics/event.hpp"
+#include "cliffhop/dynamics/integrator_options.hpp"
 #include "cliffhop/dynamics/ode_state.hpp"
 #include "cliffhop/dynamics/root_finding.hpp"
 
@@ -81,54 +82,6 @@ struct IntegrationResult {
   double h_next{0.0};  ///< signed step the controller proposes to continue with [s] (adaptive)
   std::vector<EventHit<State>> events;  ///< events that fired, in time order
 };
-
-/// Options of the adaptive Dormand–Prince integrator.
-///
-/// A step is accepted when the root mean square over the components of
-/// err_i / (abs_tol + rel_tol max(|x_i|, |x_new,i|)) is at most 1, err being the difference of
-/// the 5th- and embedded 4th-order solutions (Hairer's norm). The next step size is
-/// h fac with fac = safety err^(-(0.2 - 0.75 beta)) err_prev^beta clamped to
-/// [fac_min, fac_max], err_prev being the error of the last accepted step (floored at 1e-4);
-/// a PI controller, beta = 0 giving the classic err^(-1/5) rule. After a rejection the step
-/// only shrinks, and the step following a rejection does not grow (Hairer's DOPRI5). The
-/// powers are computed to about 2e-9 relative (the bounds fac_min, fac_max exactly).
-struct DopriOptions {
-  double rel_tol{1e-9};   ///< relative tolerance per component [-], >= 0
-  double abs_tol{1e-12};  ///< absolute tolerance per component [units of the state], >= 0
-  double h_init{0.0};     ///< magnitude of the first step [s]; 0 chooses it (Hairer's HINIT)
-  double h_max{std::numeric_limits<double>::infinity()};  ///< largest step magnitude [s], > 0
-  int max_steps{1000000};          ///< attempted steps (accepted + rejected) before giving up, > 0
-  double safety{0.9};              ///< safety factor of the controller, in (0, 1]
-  double fac_min{0.2};             ///< smallest ratio of new to old step size, in (0, 1]
-  double fac_max{10.0};            ///< largest ratio of new to old step size, >= 1
-  double beta{0.04};               ///< PI (Lund) stabilisation exponent, in [0, 0.2]
-  double event_time_tol{1e-12};    ///< width of the final bracket of an event time [s], > 0
-  int event_max_evaluations{100};  ///< evaluations of g per located event, > 0
-  /// Event states from one Dormand–Prince step from the start of the step to the event time
-  /// (5th order, 5 more right-hand side calls per event) instead of the 4th-order dense output.
-  bool refine_event_state{true};
-};
-
-/// Throws InputError naming the first invalid field of \p o.
-inline void validate(const DopriOptions& o) {
-  const auto bad = [](const char* key, const std::string& rule, double value) {
-    throw InputError("must be " + rule + ", got " + formatNumber(value), key);
-  };
-  if (!(o.rel_tol >= 0.0) || !std::isfinite(o.rel_tol)) bad("rel_tol", ">= 0", o.rel_tol);
-  if (!(o.abs_tol >= 0.0) || !std::isfinite(o.abs_tol)) bad("abs_tol", ">= 0", o.abs_tol);
-  if (o.rel_tol == 0.0 && o.abs_tol == 0.0) bad("abs_tol", "> 0 when rel_tol is 0", o.abs_tol);
-  if (!(o.h_init >= 0.0) || !std::isfinite(o.h_init)) bad("h_init", ">= 0 s", o.h_init);
-  if (!(o.h_max > 0.0)) bad("h_max", "> 0 s", o.h_max);
-  if (o.max_steps <= 0) bad("max_steps", "> 0", o.max_steps);
-  if (!(o.safety > 0.0 && o.safety <= 1.0)) bad("safety", "in (0, 1]", o.safety);
-  if (!(o.fac_min > 0.0 && o.fac_min <= 1.0)) bad("fac_min", "in (0, 1]", o.fac_min);
-  if (!(o.fac_max >= 1.0) || !std::isfinite(o.fac_max)) bad("fac_max", ">= 1", o.fac_max);
-  if (!(o.beta >= 0.0 && o.beta <= 0.2)) bad("beta", "in [0, 0.2]", o.beta);
-  if (!(o.event_time_tol > 0.0) || !std::isfinite(o.event_time_tol)) {
-    bad("event_time_tol", "> 0 s", o.event_time_tol);
-  }
-  if (o.event_max_evaluations <= 0) bad("event_max_evaluations", "> 0", o.event_max_evaluations);
-}
 
 /// The observer to pass for none.
 struct NoObserver {};
@@ -232,70 +185,6 @@ void combine(State& out, const State& x, const Terms&... terms) {
 template <OdeState State>
 [[nodiscard]] std::pair<double, const double*> term(double c, const State& k) noexcept {
   return {c, k.data()};
-}
-
-/// x^(-q) for a fixed exponent q, |q| <= 1/8, and x in [1e-300, 1e300], to within 2e-9
-/// (relative), by three table look-ups and a cubic, without division: for the step-size
-/// controller, whose result the next step waits for (a chain about half as long as 2^(-q log2 x)
-/// by polynomial approximations of log2 and exp2, which it replaced). With x = 2^e m, m in [1, 2),
-/// e + 1024 = 32 a + b and c_j the middle of the part j of [1, 2) cut in 32 that holds m:
-/// x^(-q) = 2^(-q (32 a - 1024)) 2^(-q b) c_j^(-q) (1 + t)^(-q), t = m / c_j - 1, |t| <= 1/64,
-/// the first three from tables made for q, the last its binomial series to t^3.
-class ControllerPower {
- public:
-  ControllerPower() = default;
-  explicit ControllerPower(double q) {
-    for (std::size_t a = 0; a < kHi; ++a) {
-      hi_[a] = std::exp2(-q * 32.0 * (static_cast<double>(a) - 32.0));
-    }
-    for (std::size_t b = 0; b < kLo; ++b) lo_[b] = std::exp2(-q * static_cast<double>(b));
-    for (std::size_t j = 0; j < kMid; ++j) {
-      inv_[j] = 1.0 / (1.0 + (static_cast<double>(j) + 0.5) / 32.0);
-      mid_[j] = std::pow(inv_[j], q);  // c_j^(-q) for c_j = 1 / inv_[j] as rounded
-    }
-    c1_ = -q;
-    c2_ = q * (q + 1.0) / 2.0;
-    c3_ = -q * (q + 1.0) * (q + 2.0) / 6.0;
-  }
-
-  /// x^(-q) for x in [1e-300, 1e300]. Always inlined: a call would lengthen the chain.
-  [[nodiscard, gnu::always_inline]] inline double operator()(double x) const noexcept {
-    const auto ix = std::bit_cast<std::uint64_t>(x);
-    const auto e1024 = static_cast<std::size_t>(ix >> 52) + 1;  // e + 1024, x > 0
-    const auto j = static_cast<std::size_t>(ix >> 47) & (kMid - 1);
-    const double m = std::bit_cast<double>((ix & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
-    const double t = m * inv_[j] - 1.0;
-    const double t2 = t * t;
-    const double p = (1.0 + c1_ * t) + t2 * (c2_ + c3_ * t);
-    return (hi_[e1024 >> 5] * lo_[e1024 & (kLo - 1)]) * (mid_[j] * p);
-  }
-
- private:
-  static constexpr std::size_t kHi = 64;
-  static constexpr std::size_t kLo = 32;
-  static constexpr std::size_t kMid = 32;
-  double hi_[kHi]{};
-  double lo_[kLo]{};
-  double inv_[kMid]{};
-  double mid_[kMid]{};
-  double c1_{0.0};
-  double c2_{0.0};
-  double c3_{0.0};
-};
-
-/// The ControllerPower of exponent \p q, made once per q for the whole program (its tables
-/// cost some 100 calls of std::exp2 and std::pow; an integrator is often made for one short
-/// solve) and never freed. Thread-safe. Never inlined (once per integrator; see
-/// Dopri5::integrate() on GCC's inlining budgets).
-[[nodiscard, gnu::noinline]] inline const ControllerPower* sharedControllerPower(double q) {
-  static std::mutex mutex;
-  static std::vector<std::pair<double, std::unique_ptr<const ControllerPower>>> made;
-  const std::lock_guard<std::mutex> lock(mutex);
-  for (const auto& [made_q, power] : made) {
-    if (made_q == q) return power.get();
-  }
-  made.emplace_back(q, std::make_unique<const ControllerPower>(q));
-  return made.back().second.get();
 }
 
 }  // namespace detail

@@ -30,7 +30,7 @@
 
 #include <Eigen/Core>
 
-#include "cliffhop/dynamics/integrator.hpp"
+#include "cliffhop/dynamics/integrator_options.hpp"
 #include "cliffhop/dynamics/tether_network.hpp"
 #include "cliffhop/dynamics/tether_statics.hpp"
 

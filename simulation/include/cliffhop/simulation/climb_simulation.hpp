@@ -39,7 +39,7 @@
 #include <Eigen/Core>
 
 #include "cliffhop/core/progress.hpp"
-#include "cliffhop/dynamics/integrator.hpp"
+#include "cliffhop/dynamics/integrator_options.hpp"
 #include "cliffhop/dynamics/landing_guidance.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/site_source.hpp"
