@@ -130,7 +130,7 @@ nlohmann::ordered_json toJson(const Plan& p) {
     if (h.flown_miss) o["flown_miss_m"] = *h.flown_miss;
     if (h.flown_pointing_error_deg) o["flown_pointing_error_deg"] = *h.flown_pointing_error_deg;
     auto th = nlohmann::ordered_json::array();
-    for (const ThrustPoint& t : h.thrust)
+    for (const dynamics::ThrustNode& t : h.thrust)
       th.push_back({{"t_s", t.t}, {"thrust_n", vec(t.thrust_W)}});
     o["thrust_profile"] = th;
     hops.push_back(o);
@@ -224,7 +224,7 @@ Plan planFromJson(const nlohmann::json& j, const std::string& source) {
     double last_t = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < th.size(); ++i) {
       const std::string tp = path + ".thrust_profile[" + std::to_string(i) + "]";
-      ThrustPoint t;
+      dynamics::ThrustNode t;
       t.t = rd.number(th[i], "t_s", tp);
       if (t.t < last_t) rd.fail(tp + ".t_s", "must not go back in time");
       last_t = t.t;

@@ -788,8 +788,7 @@ SimulationResult Climb::run() {
       for (const FailGrip& f : o_.fail_grips) {
         if (static_cast<std::size_t>(f.robot - 1) == r && f.hop == b.hops) b.fail_next = true;
       }
-      std::vector<dynamics::ThrustNode> profile;
-      for (const planner::ThrustPoint& p : h.thrust) profile.push_back({p.t, p.thrust_W});
+      std::vector<dynamics::ThrustNode> profile = h.thrust;
       if (advance(start + delay, false) == Outcome::kFell) {
         ok = false;
         break;

@@ -157,7 +157,7 @@ TEST(ClimbSimulation, AFailedGripHangsAndRecovers) {
 planner::Plan withLastHopTurned(double degrees) {
   planner::Plan plan = shortPlan();
   const Eigen::AngleAxisd turn(degrees * std::acos(-1.0) / 180.0, Eigen::Vector3d::UnitY());
-  for (planner::ThrustPoint& p : plan.hops.back().thrust) p.thrust_W = turn * p.thrust_W;
+  for (dynamics::ThrustNode& p : plan.hops.back().thrust) p.thrust_W = turn * p.thrust_W;
   return plan;
 }
 

@@ -16,15 +16,10 @@
 
 #include "cliffhop/core/fields.hpp"
 #include "cliffhop/core/progress.hpp"
+#include "cliffhop/dynamics/thrust_node.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::planner {
-
-/// One point of a hop's thrust profile (thrust is linear between points).
-struct ThrustPoint {
-  double t{0.0};                                      ///< time since take-off [s]
-  Eigen::Vector3d thrust_W{Eigen::Vector3d::Zero()};  ///< thrust vector [N]
-};
 
 /// One hop of the plan.
 struct PlannedHop {
@@ -40,7 +35,7 @@ struct PlannedHop {
   /// Smallest ratio over the anchors of capacity to the load they would carry if this hop's
   /// robot failed to grip and hung from the tethers (>= 1: the formation holds it).
   double contingency_margin{0.0};
-  std::vector<ThrustPoint> thrust;  ///< the optimised profile
+  std::vector<dynamics::ThrustNode> thrust;  ///< the optimised profile (linear between nodes)
   /// Optimiser that made the profile: "ipopt" (collocation), or "nlopt-slsqp" (shooting) for
   /// the few hops Ipopt does not converge on. JSON key "solver", optional ("ipopt").
   std::string solver{"ipopt"};
