@@ -12,15 +12,10 @@ TEST(DopriOptions, TheDefaultsAreValid) { EXPECT_NO_THROW(validate(DopriOptions{
 
 TEST(DopriOptions, ValidateNamesTheFirstBadField) {
   DopriOptions o;
-  o.beta = 0.5;
   o.max_steps = 0;
-  try {
-    validate(o);
-    FAIL() << "no InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "max_steps");
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("must be > 0, got 0"));
-  }
+  o.beta = 0.5;
+  EXPECT_THAT([&] { validate(o); }, ::testing::ThrowsMessage<InputError>(
+                                        ::testing::HasSubstr("'max_steps' must be > 0, got 0")));
 }
 
 }  // namespace
