@@ -578,6 +578,32 @@ check "plan weights without weighted exits 2" run 2 plan --planner stance-search
 check "plan bad heuristic weight exits 2" run 2 plan --planner stance-search --heuristic-weight 0.5
 check "plan bad heuristic weight named" has "--heuristic-weight" "$tmp/err"
 check "plan unknown planner exits 2" run 2 plan --planner prm
+# A run in one file: the scenario's plan: section is the request, a flag overrides its key, and
+# the plan file records the request it was made with.
+check "plan from the scenario's plan: section" run 0 plan --scenario "$src/examples/mars-4-run.yaml" --goal-height 2 --out "$tmp/run-plan.json" --json
+check "plan: section planned, flag overrides, request recorded" python3 -c "
+import json
+d = json.load(open('$tmp/out')); r = json.load(open('$tmp/run-plan.json'))['scenario']['plan']
+assert d['succeeded'] and d['status'] == 'solved' and d['planner'] == 'stance-search', d
+assert 2 <= d['totals']['height_climbed_m'] < 6, d['totals']
+assert r['goal_height_m'] == 2 and r['objective'] == 'time' and r['horizon_m'] == 3 and r['planner'] == 'stance-search', r
+"
+printf 'plan:\n  planner: prm\n' >"$tmp/bad-plan.yaml"
+check "plan: section's bad planner exits 2" run 2 plan --scenario "$tmp/bad-plan.yaml"
+check "plan: section's bad planner named with file and line" has "bad-plan.yaml:2: 'plan.planner'" "$tmp/err"
+# With --json an error is also a JSON object on stdout.
+check "json error exits 2" run 2 plan --goal-height -1 --json
+check "json error object names the flag" python3 -c "
+import json
+e = json.load(open('$tmp/out'))['error']
+assert e['exit_code'] == 2 and e['key'] == '--goal-height' and e['file'] is None and 'got -1' in e['message'], e
+"
+check "json error of a scenario file names file, line and key" run 2 params --scenario "$tmp/neg.yaml" --json
+check "json error object has file, line and key" python3 -c "
+import json
+e = json.load(open('$tmp/out'))['error']
+assert e['file'].endswith('neg.yaml') and e['line'] == 2 and e['key'] == 'robot.mass_kg', e
+"
 check "plan stuck says where" run 3 plan --planner stance-search --goal-height 3 --wall-height 2
 check "plan stuck message" has "stuck at height" "$tmp/out"
 
