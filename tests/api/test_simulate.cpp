@@ -53,5 +53,36 @@ TEST(ApiSimulate, AFormationOfOtherSizeIsAnError) {
   }
 }
 
+TEST(ApiSimulate, APlanIsFlownOnlyOnTheTerrainItWasMadeOn) {
+  TerrainSpec spec;
+  spec.width_m = 4.0;
+  spec.height_m = 6.0;
+  const Terrain cliff = Terrain::generate(spec);
+  try {
+    (void)simulate(gaitScenario(), cliff, shortPlan());
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "plan");
+  }
+  // A terrain's plan whose sites the terrain does not have.
+  Plan other = shortPlan();
+  other.wall_spines.reset();
+  other.terrain_file = "elsewhere.bt";
+  other.start_sites.assign(other.start_sites.size(), 1L << 40);
+  try {
+    (void)simulate(gaitScenario(), cliff, other);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "plan.start_sites[0]");
+  }
+  // A terrain's plan on the flat wall.
+  try {
+    (void)simulate(gaitScenario(), Terrain(), other);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "plan");
+  }
+}
+
 }  // namespace
 }  // namespace cliffhop

@@ -18,7 +18,9 @@ using simulation::SimulationResult;
 /// (a terrain's rated sites; the flat wall's grip of the plan's wall_spines, or the terrain's
 /// when the plan carries none). \p scenario replaces the plan's own, so a plan can be flown by
 /// other robots (stronger wheels, another thruster); it must have as many robots.
-/// \p options.sites is set from \p terrain. InputError for bad options or a mismatch.
+/// \p options.sites is set from \p terrain. InputError for bad options, a formation of another
+/// size, or a terrain the plan was not made on (the flat wall for a terrain's plan, or sites the
+/// terrain does not have).
 [[nodiscard]] SimulationResult simulate(const planner::Scenario& scenario, const Terrain& terrain,
                                         const planner::Plan& plan, SimulationOptions options = {});
 
