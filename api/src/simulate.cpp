@@ -1,5 +1,6 @@
 #include "cliffhop/api/simulate.hpp"
 
+#include <memory>
 #include <string>
 
 #include "cliffhop/core/error.hpp"
@@ -27,12 +28,14 @@ SimulationResult simulate(const planner::Scenario& scenario, const Terrain& terr
   planner::Plan flown = plan;
   flown.scenario = scenario;
   flown.scenario.resolve();
-  // The plan's goal and extent decide the flat wall; a terrain's sites are its own.
-  const auto sites = terrain.sites(flown.scenario, plan.goal_height, 0.01);
+  // On the flat wall every anchor holds the wall's grip, so the simulation needs no sites; a
+  // terrain's anchors hold what their own sites hold.
+  std::unique_ptr<planner::SiteSource> sites;
   if (terrain.isFlatWall()) {
     if (!flown.wall_spines) flown.wall_spines = terrain.wallSpines();
     options.sites = nullptr;
   } else {
+    sites = terrain.sites(flown.scenario, plan.goal_height);
     auto check = [&](long site, const std::string& where) {
       if (site >= static_cast<long>(sites->size())) {
         throw InputError("names site " + std::to_string(site) + " of a terrain of " +

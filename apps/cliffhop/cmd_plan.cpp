@@ -19,23 +19,34 @@ namespace cliffhop::app {
 
 namespace {
 
+// The names a choice flag takes: the request's own.
+template <class E, std::size_t K>
+std::vector<std::string> namesOf(const Choice<E> (&choices)[K]) {
+  std::vector<std::string> out;
+  for (const auto& c : choices) out.emplace_back(c.name);
+  return out;
+}
+
+// The flags' defaults, shown by --help, are the request's own.
+const planner::PlanRequest kRequest{};
+
 struct PlanOptions {
   CommonOptions common;
-  double goal_height{10.0};
-  std::string planner{"auto"};
-  std::string objective{"propellant"};
-  int hop_at_once{1};
-  double hop_rise{1.27};
-  double wall_spines{30.0};
+  double goal_height{kRequest.goal_height_m};
+  std::string planner{kRequest.plannerName()};
+  std::string objective{kRequest.objectiveName()};
+  int hop_at_once{kRequest.hop_at_once};
+  double hop_rise{kRequest.hop_rise_m};
+  double wall_spines{*Terrain().wallSpines()};
   double wall_height{0.0};
-  bool dynamic_catch{false};
+  bool dynamic_catch{kRequest.dynamic_catch};
   std::string out;
   std::string terrain;
-  double site_radius{0.35};
+  double site_radius{kRequest.site_radius_m};
   std::vector<double> weights;
-  double time_limit{0.0};
-  double horizon{4.0};
-  double heuristic_weight{3.0};
+  double time_limit{kRequest.time_limit_s};
+  double horizon{kRequest.horizon_m};
+  double heuristic_weight{kRequest.heuristic_weight};
 };
 
 // The request: the scenario's `plan:` section, each field a flag gave overridden by it.
@@ -206,8 +217,7 @@ Runner addPlanCommand(CLI::App& app) {
                   "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
                   "control planners on the same problem, a hop being a control: rrt, kpiece, "
                   "sst, est, pdst (they sample hops; expect them to reach a few metres)")
-      ->check(CLI::IsMember(
-          {"auto", "fixed-gait", "stance-search", "rrt", "kpiece", "sst", "est", "pdst"}))
+      ->check(CLI::IsMember(namesOf(planner::kPlannerKindNames)))
       ->capture_default_str();
   sub->add_option("--terrain", o->terrain,
                   "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
@@ -218,7 +228,7 @@ Runner addPlanCommand(CLI::App& app) {
   sub->add_option("--objective", o->objective,
                   "what the search minimises (an OMPL optimization objective): propellant [kg], "
                   "time [s], risk (sum over hops of -log P(grip holds)), or weighted (--weights)")
-      ->check(CLI::IsMember({"propellant", "time", "risk", "weighted"}))
+      ->check(CLI::IsMember(namesOf(planner::kPlanObjectiveNames)))
       ->capture_default_str();
   sub->add_option("--weights", o->weights,
                   "weights of propellant [1/kg], time [1/s] and risk [-] for --objective "

@@ -5,17 +5,14 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <memory>
-#include <optional>
 
 #include "cli.hpp"
+#include "cliffhop/cliffhop.hpp"
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/plan.hpp"
-#include "cliffhop/planner/terrain_sites.hpp"
 #include "cliffhop/simulation/climb_simulation.hpp"
-#include "cliffhop/terrain/terrain.hpp"
 #include "commands.hpp"
 #include "replay.hpp"
 #include "web_page.hpp"
@@ -43,12 +40,11 @@ void checkWritable(const std::string& option, const std::string& path) {
 }
 
 // The terrain a plan was made on, whose sites the anchors grip (and whose rock the hops back
-// clear and the replay draws); null for the flat wall. A relative path is tried as it is, then
-// beside the plan file.
-std::unique_ptr<terrain::Terrain> planTerrain(const planner::Plan& plan,
-                                              const std::string& plan_file) {
+// clear and the replay draws); the flat wall when the plan names none. A relative path is tried
+// as it is, then beside the plan file.
+Terrain planTerrain(const planner::Plan& plan, const std::string& plan_file) {
   namespace fs = std::filesystem;
-  if (plan.terrain_file.empty()) return nullptr;
+  if (plan.terrain_file.empty()) return Terrain();
   fs::path path = plan.terrain_file;
   std::error_code ec;
   if (path.is_relative() && !fs::exists(path, ec)) {
@@ -61,8 +57,7 @@ std::unique_ptr<terrain::Terrain> planTerrain(const planner::Plan& plan,
                          "beside the plan): the simulation needs its grip sites and rock",
                      "terrain", plan_file);
   }
-  return std::make_unique<terrain::Terrain>(
-      terrain::Terrain::load(path, plan.scenario.microspines));
+  return Terrain::load(path, plan.scenario.microspines);
 }
 
 }  // namespace
@@ -126,13 +121,7 @@ Runner addSimulateCommand(CLI::App& app) {
     if (!o->html.empty()) checkWritable("--html", o->html);
     // A plan made on a terrain: its anchors hold what their sites hold (and the replay draws
     // the cliff).
-    const std::shared_ptr<const terrain::Terrain> cliff = planTerrain(plan, o->plan_file);
-    std::optional<planner::TerrainSites> sites;
-    if (cliff) {
-      sites.emplace(cliff, plan.scenario.robot.mass, plan.scenario.robot.radius(),
-                    plan.scenario.body.surface_gravity);
-      so.sites = &*sites;
-    }
+    const Terrain terrain = planTerrain(plan, o->plan_file);
 
     const bool tty = isatty(STDERR_FILENO) != 0;
     auto last = std::chrono::steady_clock::now();
@@ -143,7 +132,7 @@ Runner addSimulateCommand(CLI::App& app) {
       last = now;
       std::cerr << (tty ? "\r" : "") << "simulate: " << what << (tty ? "   " : "\n") << std::flush;
     };
-    const simulation::SimulationResult sim = simulation::simulateClimb(plan, so);
+    const SimulationResult sim = simulate(plan.scenario, terrain, plan, so);
     if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -151,7 +140,7 @@ Runner addSimulateCommand(CLI::App& app) {
     if (!o->html.empty()) {
       writeWebPage(o->html, "--html", "replay.html", "replay.js",
                    "cliffhop replay: " + std::filesystem::path(o->plan_file).filename().string(),
-                   replayData(plan, sim, cliff.get(), o->plan_file));
+                   replayData(plan, sim, terrain.cliff().get(), o->plan_file));
     }
 
     if (o->json) {
