@@ -16,7 +16,7 @@ cliffhop_add_benchmark(NAME bench_integrator
   LIBS cliffhop::dynamics)
 cliffhop_add_benchmark(NAME bench_terrain_physics SOURCES bench_terrain_physics.cpp LIBS cliffhop::terrain)
 cliffhop_add_benchmark(NAME bench_terrain SOURCES bench_terrain.cpp LIBS cliffhop::terrain)
-cliffhop_add_benchmark(NAME bench_hop SOURCES bench_hop.cpp LIBS cliffhop::dynamics)
+cliffhop_add_benchmark(NAME bench_hop SOURCES bench_hop.cpp LIBS cliffhop::hop)
 cliffhop_add_benchmark(NAME bench_simulate SOURCES bench_simulate.cpp LIBS cliffhop::simulation)
 cliffhop_add_benchmark(NAME bench_planners SOURCES bench_planners.cpp LIBS cliffhop::planner)
 

@@ -13,14 +13,14 @@
 // difference from Ipopt's default answer on the same hop).
 #include <benchmark/benchmark.h>
 
-#include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
-#include "cliffhop/dynamics/hop_replay.hpp"
-#include "cliffhop/dynamics/hop_shooting.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
+#include "cliffhop/hop/hop_replay.hpp"
+#include "cliffhop/hop/hop_shooting.hpp"
 
 namespace {
 
-using namespace cliffhop::dynamics;
+using namespace cliffhop::hop;
 
 HopRequest marsHop(double across, double rise) {
   HopRequest r;

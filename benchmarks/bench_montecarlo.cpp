@@ -48,7 +48,7 @@ BENCHMARK(BM_Trials30Spines)->Arg(2)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kM
 // The per-anchor path with a cascade (what the tethered model will use), equal loads N m g /
 // (N - k) on each anchor: 3 robots, 1 failing, 15 spines each (30 in all), one thread.
 void BM_Trials30SpinesPerAnchor(benchmark::State& state) {
-  const FunctionLoadModel model("equal-split", false, [](int robots, dynamics::RobotMask failing) {
+  const FunctionLoadModel model("equal-split", false, [](int robots, formation::RobotMask failing) {
     const int anchors = robots - std::popcount(failing);
     return std::vector<double>(static_cast<std::size_t>(anchors), robots * 3.0 * 3.71 / anchors);
   });

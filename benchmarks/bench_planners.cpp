@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(out);
   const planner::Scenario s = planner::defaultScenario();
-  dynamics::HopLimits limits;
+  hop::HopLimits limits;
   limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
   std::cerr << "bench_planners: tabulating hops (NLopt) ...\n";
   const planner::HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);

@@ -22,8 +22,8 @@ const Plan& fortyHops() {
     const double spines = 30.0;
     const FlatWallSites sites(
         -0.5, 2.0, -0.2, 20.0, 0.01,
-        cliffhop::dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
-                                                    s.microspines.pull_off_fraction));
+        cliffhop::formation::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
+                                                     s.microspines.pull_off_fraction));
     PlanResult r = planFixedGait(s, sites, 12.5);
     r.plan.wall_spines = spines;
     return r.plan;

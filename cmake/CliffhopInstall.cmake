@@ -1,5 +1,5 @@
 # The exported package: find_package(cliffhop) gives cliffhop::cliffhop (the entry point) and
-# cliffhop::core, ::terrain, ::dynamics, ::planner, ::simulation and ::analysis.
+# cliffhop::core, ::terrain, ::dynamics, ::hop, ::formation, ::planner, ::simulation and ::analysis.
 include(CMakePackageConfigHelpers)
 set(CLIFFHOP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cliffhop)
 install(EXPORT cliffhopTargets NAMESPACE cliffhop:: DESTINATION ${CLIFFHOP_CMAKE_DIR})

@@ -1,8 +1,8 @@
 # cliffhop_add_module(NAME <name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # One library per folder: <name>/include/cliffhop/<name>/*.hpp and <name>/src/*.cpp,
-# exported as cliffhop::<name>. Dependencies point one way: core <- terrain <- dynamics
-# <- planner <- {simulation, analysis} <- cliffhop <- apps; the linker enforces it because a
-# module only links what it names.
+# exported as cliffhop::<name>. Dependencies point one way: core <- {terrain, dynamics},
+# dynamics <- {hop, formation}, {terrain, hop, formation} <- planner <- {simulation, analysis}
+# <- cliffhop <- apps; the linker enforces it because a module only links what it names.
 function(cliffhop_add_module)
   cmake_parse_arguments(M "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target cliffhop_${M_NAME})

@@ -1,6 +1,6 @@
 # cliffhop::planner: scenarios (YAML in; YAML, JSON and tables out), grip-site sources, the
 # stance rules, the climb problem, the planners (fixed gait, stance search, OMPL's) and plan
-# files. Depends on dynamics (and below).
+# files. Depends on hop, formation and terrain (and below).
 cliffhop_add_module(NAME planner
   SOURCES
     src/scenario.cpp
@@ -22,5 +22,5 @@ cliffhop_add_module(NAME planner
     src/terrain_sites.cpp
   # yaml-cpp is public: field_io.hpp, the visitors that read declared fields, is included by
   # the libraries above that declare options of their own.
-  PUBLIC_DEPS cliffhop::dynamics cliffhop::terrain nlohmann_json::nlohmann_json cliffhop_ext::ompl yaml-cpp
+  PUBLIC_DEPS cliffhop::hop cliffhop::formation cliffhop::terrain nlohmann_json::nlohmann_json cliffhop_ext::ompl yaml-cpp
   )

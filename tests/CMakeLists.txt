@@ -26,6 +26,12 @@ endif()
 file(GLOB DYNAMICS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dynamics/test_*.cpp)
 cliffhop_add_tests(NAME test_dynamics SOURCES ${DYNAMICS_TESTS} LIBS cliffhop::dynamics)
 
+file(GLOB HOP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hop/test_*.cpp)
+cliffhop_add_tests(NAME test_hop SOURCES ${HOP_TESTS} LIBS cliffhop::hop)
+
+file(GLOB FORMATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/formation/test_*.cpp)
+cliffhop_add_tests(NAME test_formation SOURCES ${FORMATION_TESTS} LIBS cliffhop::formation)
+
 file(GLOB PLANNER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planner/test_*.cpp)
 cliffhop_add_tests(NAME test_planner SOURCES ${PLANNER_TESTS} LIBS cliffhop::planner)
 

@@ -4,7 +4,7 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 
 namespace cliffhop::analysis {
 
@@ -37,7 +37,7 @@ ClimbBudget fixedGaitBudget(const planner::Scenario& s, double propellant,
   const double isp = s.robot.thruster.isp;
   // The robot carries `propellant`; its dry mass is what the scenario's robot has without its own.
   const double m0 = s.robot.dryMass() + propellant;
-  const auto first = dynamics::burnCoastForRise(m0, thrust, isp, g, gait.hop_rise);
+  const auto first = hop::burnCoastForRise(m0, thrust, isp, g, gait.hop_rise);
   if (!first) {
     b.reason = "thrust-to-weight ratio " + formatNumber(thrust / (m0 * g), 4) +
                " <= 1: the robot cannot lift off";
@@ -53,7 +53,7 @@ ClimbBudget fixedGaitBudget(const planner::Scenario& s, double propellant,
   while (true) {
     double cost = first->propellant, dt = first->flight_time;
     if (gait.accounting == PropellantAccounting::kMassAware) {
-      const auto h = dynamics::burnCoastForRise(mass, thrust, isp, g, gait.hop_rise);
+      const auto h = hop::burnCoastForRise(mass, thrust, isp, g, gait.hop_rise);
       cost = h->propellant;
       dt = h->flight_time;
     }

@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// sees the rise itself and not the nearest site of a grid.
 class RoundSites final : public planner::SiteSource {
  public:
-  RoundSites(const planner::Scenario& s, double rise, const dynamics::GripCapacity& grip) {
+  RoundSites(const planner::Scenario& s, double rise, const formation::GripCapacity& grip) {
     for (int raised = 0; raised < 2; ++raised) {
       for (const Eigen::Vector3d& p : s.formation.positions) {
         planner::PlannerSite site;
@@ -394,8 +394,8 @@ RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise
   const int n = s.formation.robots;
   const RoundSites sites(
       s, rise,
-      dynamics::GripCapacity::isotropic(o.wall_spines * s.microspines.capacity_mean,
-                                        s.microspines.pull_off_fraction));
+      formation::GripCapacity::isotropic(o.wall_spines * s.microspines.capacity_mean,
+                                         s.microspines.pull_off_fraction));
   planner::StanceOptions so;
   so.dynamic_catch = o.dynamic_catch;
   const planner::StanceChecker checker(s, sites, so);
@@ -422,7 +422,7 @@ RoundVerdict checkGaitRound(const planner::Scenario& s, double mass, double rise
   };
   for (int g0 = 0; g0 < n; g0 += hop_at_once) {
     const int g1 = std::min(n, g0 + hop_at_once);
-    const dynamics::RobotMask hopping = dynamics::robotRange(g0, g1);
+    const formation::RobotMask hopping = formation::robotRange(g0, g1);
     if (!take(checker.check(stance, mass, contingency ? hopping : 0))) return v;
     for (int k = g0; k < g1; ++k) {
       stance[static_cast<std::size_t>(k)] += static_cast<std::uint32_t>(n);

@@ -93,7 +93,7 @@ struct RowPlan {
   std::int64_t trials{0};
   std::uint64_t stream{0};
   std::int64_t blocks{0};
-  std::vector<dynamics::RobotMask> sets;  ///< the C(N, k) failing sets
+  std::vector<formation::RobotMask> sets;  ///< the C(N, k) failing sets
   /// Pooled: requirement [N] of each set. Per anchor: unused.
   std::vector<double> pooled_load;
   /// Pooled uniform: the requirement in units of the sum of n doubles in [1, 2).
@@ -103,7 +103,7 @@ struct RowPlan {
 };
 
 void checkLoads(const std::vector<double>& loads, std::size_t want, const LoadModel& model,
-                int robots, dynamics::RobotMask failing) {
+                int robots, formation::RobotMask failing) {
   if (loads.size() != want) {
     throw std::invalid_argument("load model '" + model.name() + "' gave " +
                                 std::to_string(loads.size()) + " loads for failing set " +
@@ -207,7 +207,7 @@ class Kernel {
     const auto sets = static_cast<std::int64_t>(row.sets.size());
     const double lo = opts_.capacity.lo;
     const double width = opts_.capacity.hi - opts_.capacity.lo;
-    const dynamics::RobotMask all = dynamics::allRobots(row.robots);
+    const formation::RobotMask all = formation::allRobots(row.robots);
     // caps[a * kLanes + l]: capacity [N] of anchor a (a-th gripping robot) in lane l.
     std::vector<double> caps(static_cast<std::size_t>(anchors) * kLanes);
     std::int64_t failures = 0;
@@ -231,19 +231,19 @@ class Kernel {
           static_cast<std::size_t>(std::min<std::int64_t>(kLanes, first + count - base));
       for (std::size_t l = 0; l < valid; ++l) {
         const auto t = base + static_cast<std::int64_t>(l);
-        dynamics::RobotMask failed = row.sets[static_cast<std::size_t>(t % sets)];
+        formation::RobotMask failed = row.sets[static_cast<std::size_t>(t % sets)];
         std::array<double, kMaxRobots> robot_cap{};
         for (int r = 0, a = 0; r < row.robots; ++r) {
-          if (!dynamics::contains(failed, r))
+          if (!formation::contains(failed, r))
             robot_cap[static_cast<std::size_t>(r)] = caps[a++ * kLanes + l];
         }
         for (;;) {  // the cascade: overloaded anchors let go, the rest are loaded again
           const std::vector<double>& loads = (*row.table)[failed];
-          dynamics::RobotMask newly = 0;
+          formation::RobotMask newly = 0;
           for (int r = 0, j = 0; r < row.robots; ++r) {
-            if (dynamics::contains(failed, r)) continue;
+            if (formation::contains(failed, r)) continue;
             if (!(robot_cap[static_cast<std::size_t>(r)] >= loads[static_cast<std::size_t>(j)]))
-              newly |= dynamics::robotBit(r);
+              newly |= formation::robotBit(r);
             ++j;
           }
           if (newly == 0) break;
@@ -278,7 +278,7 @@ SharedLoadModel::SharedLoadModel(double robot_mass, double gravity)
 }
 
 std::vector<double> SharedLoadModel::anchorLoads(int robots,
-                                                 dynamics::RobotMask /*failing*/) const {
+                                                 formation::RobotMask /*failing*/) const {
   return {static_cast<double>(robots) * mass_ * gravity_};
 }
 
@@ -471,10 +471,10 @@ std::vector<CriticalSpines> criticalSpines(std::span<const FailureRow> rows) {
   return out;
 }
 
-std::vector<dynamics::RobotMask> failingSets(int robots, int failing) {
-  std::vector<dynamics::RobotMask> out;
+std::vector<formation::RobotMask> failingSets(int robots, int failing) {
+  std::vector<formation::RobotMask> out;
   if (robots < 1 || robots > 31 || failing < 0 || failing > robots) return out;
-  for (dynamics::RobotMask m = 0; m < (dynamics::RobotMask{1} << robots); ++m) {
+  for (formation::RobotMask m = 0; m < (formation::RobotMask{1} << robots); ++m) {
     if (std::popcount(m) == failing) out.push_back(m);
   }
   return out;
@@ -493,10 +493,10 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
   for (int n : o.robots) {
     for (int k : o.failing) {
       if (k >= n) continue;
-      const std::vector<dynamics::RobotMask> sets = failingSets(n, k);
+      const std::vector<formation::RobotMask> sets = failingSets(n, k);
       std::vector<double> pooled_load;
       if (pooled) {
-        for (dynamics::RobotMask f : sets) {
+        for (formation::RobotMask f : sets) {
           const auto loads = model.anchorLoads(n, f);
           checkLoads(loads, 1, model, n, f);
           pooled_load.push_back(loads.front());
@@ -504,7 +504,7 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
       } else {
         auto& table = tables[n];
         if (table.empty()) table.resize(std::size_t{1} << n);
-        for (dynamics::RobotMask m = 1; m + 1 < (dynamics::RobotMask{1} << n); ++m) {
+        for (formation::RobotMask m = 1; m + 1 < (formation::RobotMask{1} << n); ++m) {
           const int failed = std::popcount(m);
           if (failed < k || !table[m].empty()) continue;
           table[m] = model.anchorLoads(n, m);

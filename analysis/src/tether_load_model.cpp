@@ -7,7 +7,7 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/formation_params.hpp"
+#include "cliffhop/formation/formation_params.hpp"
 
 namespace cliffhop::analysis {
 
@@ -44,7 +44,7 @@ TetherLoadModel::TetherLoadModel(Kind kind, const planner::Scenario& scenario,
   const double f = scenario.microspines.pull_off_fraction;
   unit_grip_ = {1.0, f,
                 options.grip == GripDirections::kHooks ? scenario.microspines.friction.lo
-                                                       : dynamics::GripCapacity::kInf};
+                                                       : formation::GripCapacity::kInf};
   options_.catch_options.unit_grip = unit_grip_;
   if (!(unit_grip_.pull_off > 0.0)) {
     // No pull-off at all: any outward load is infinite; the catch's check wants > 0.
@@ -58,7 +58,7 @@ TetherLoadModel::TetherLoadModel(Kind kind, const planner::Scenario& scenario,
       std::vector<Eigen::Vector3d> positions =
           n == scenario.formation.robots && !scenario.formation.positions.empty()
               ? scenario.formation.positions
-              : dynamics::FormationParams::defaultPositions(n);
+              : formation::FormationParams::defaultPositions(n);
       fm.network.emplace(scenario.tethers, std::move(positions));
     } catch (const InputError& e) {
       fm.error = "has no tether network of " + std::to_string(n) +
@@ -67,7 +67,7 @@ TetherLoadModel::TetherLoadModel(Kind kind, const planner::Scenario& scenario,
   }
 }
 
-const dynamics::TetherNetwork& TetherLoadModel::network(int robots) const {
+const formation::TetherNetwork& TetherLoadModel::network(int robots) const {
   if (robots < 2 || robots > kMaxRobots) {
     throw InputError("must be in 2-8, got " + std::to_string(robots), "robots");
   }
@@ -76,36 +76,36 @@ const dynamics::TetherNetwork& TetherLoadModel::network(int robots) const {
   return *fm.network;
 }
 
-std::vector<double> TetherLoadModel::anchorLoads(int robots, dynamics::RobotMask failing) const {
-  const dynamics::TetherNetwork& net = network(robots);
-  const dynamics::RobotMask all = dynamics::allRobots(robots);
-  const dynamics::RobotMask anchored = all & ~failing;
+std::vector<double> TetherLoadModel::anchorLoads(int robots, formation::RobotMask failing) const {
+  const formation::TetherNetwork& net = network(robots);
+  const formation::RobotMask all = formation::allRobots(robots);
+  const formation::RobotMask anchored = all & ~failing;
   std::vector<double> loads;
   if (kind_ == Kind::kStatic) {
-    const dynamics::StaticsSolution s =
-        dynamics::solveStatics(net, anchored, mass_, gravity_, options_.statics);
-    if (s.status == dynamics::StaticsStatus::kNotConverged) {
+    const formation::StaticsSolution s =
+        formation::solveStatics(net, anchored, mass_, gravity_, options_.statics);
+    if (s.status == formation::StaticsStatus::kNotConverged) {
       throw std::runtime_error("tether statics did not converge for failing set " +
                                std::to_string(failing) + " of " + std::to_string(robots) +
                                " robots (residual " + formatNumber(s.residual) + " N)");
     }
-    const bool stop = s.status == dynamics::StaticsStatus::kOverStretched;
+    const bool stop = s.status == formation::StaticsStatus::kOverStretched;
     for (int r = 0; r < robots; ++r) {
-      if (!dynamics::contains(anchored, r)) continue;
+      if (!formation::contains(anchored, r)) continue;
       loads.push_back(stop ? kInf
                            : unit_grip_.utilisation(s.wall_forces[static_cast<std::size_t>(r)]));
     }
     return loads;
   }
-  const dynamics::CatchResult c =
-      dynamics::simulateCatch(net, failing, mass_, gravity_, options_.catch_options);
-  if (c.status == dynamics::CatchStatus::kIntegrationFailed) {
+  const formation::CatchResult c =
+      formation::simulateCatch(net, failing, mass_, gravity_, options_.catch_options);
+  if (c.status == formation::CatchStatus::kIntegrationFailed) {
     throw std::runtime_error("the catch of failing set " + std::to_string(failing) + " of " +
                              std::to_string(robots) + " robots could not be integrated");
   }
-  const bool stop = c.status == dynamics::CatchStatus::kTetherAtStop;
+  const bool stop = c.status == formation::CatchStatus::kTetherAtStop;
   for (int r = 0; r < robots; ++r) {
-    if (!dynamics::contains(anchored, r)) continue;
+    if (!formation::contains(anchored, r)) continue;
     loads.push_back(stop ? kInf : c.peak_load[static_cast<std::size_t>(r)]);
   }
   return loads;

@@ -17,8 +17,8 @@
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/tether_params.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/formation/tether_params.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
 #include "cliffhop/planner/field_io.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/site_source.hpp"
@@ -136,9 +136,9 @@ MonteCarloOptions mcOptions(const planner::Scenario& scenario, const TradeStudyO
 }
 
 /// Longest tether at rest (hub at the robots' centroid) [m].
-double longestTether(const dynamics::TetherParams& tethers,
+double longestTether(const formation::TetherParams& tethers,
                      const std::vector<Eigen::Vector3d>& positions) {
-  const auto edges = dynamics::resolveTetherEdges(tethers, static_cast<int>(positions.size()));
+  const auto edges = formation::resolveTetherEdges(tethers, static_cast<int>(positions.size()));
   Eigen::Vector3d hub = Eigen::Vector3d::Zero();
   for (const auto& p : positions) hub += p;
   hub /= static_cast<double>(positions.size());
@@ -660,7 +660,7 @@ planner::Scenario scenarioForRobots(const planner::Scenario& scenario, int robot
   }
   planner::Scenario s = scenario;
   s.formation.robots = robots;
-  s.formation.positions = dynamics::FormationParams::defaultPositions(robots);
+  s.formation.positions = formation::FormationParams::defaultPositions(robots);
   try {
     if (scaling == TetherScaling::kScaled) {
       const double own = longestTether(scenario.tethers, scenario.formation.positions);
@@ -714,7 +714,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
   }
   for (int g0 = 0; g0 < n; g0 += hop_at_once) {
     const int g1 = std::min(n, g0 + hop_at_once);
-    const dynamics::RobotMask hopping = dynamics::robotRange(g0, g1);
+    const formation::RobotMask hopping = formation::robotRange(g0, g1);
     const planner::StanceVerdict before = checker.check(stance, sn.robot.mass, hopping);
     if (!before.valid()) {
       why = "before the hop of robot" + std::string(g1 - g0 == 1 ? " " : "s ") +

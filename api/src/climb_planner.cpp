@@ -5,7 +5,7 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/dynamics/gravity.hpp"
-#include "cliffhop/dynamics/hop_request.hpp"
+#include "cliffhop/hop/hop_request.hpp"
 #include "cliffhop/planner/stance_search.hpp"
 
 namespace cliffhop {
@@ -38,7 +38,7 @@ ClimbPlanner& ClimbPlanner::operator=(ClimbPlanner&&) noexcept = default;
 
 const planner::HopCostModel& ClimbPlanner::hopCosts() {
   if (!table_) {
-    dynamics::HopLimits limits;
+    hop::HopLimits limits;
     limits.touchdown_speed_max = scenario_.microspines.touchdown_speed_max;
     table_ = std::make_unique<planner::HopCostModel>(
         scenario_.robot, dynamics::GravityField::of(scenario_.body), limits);

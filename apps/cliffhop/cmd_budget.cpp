@@ -14,7 +14,7 @@
 #include "cliffhop/analysis/gait_optimizer.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
@@ -165,7 +165,7 @@ void printOptimum(const planner::Scenario& s, double propellant, const analysis:
   const double thrust = s.robot.thruster.thrust_max;
   const double isp = s.robot.thruster.isp;
   auto per_metre = [&](double rise, double throttle) {
-    const auto h = dynamics::burnCoastForRise(m0, throttle * thrust, isp, g, rise);
+    const auto h = hop::burnCoastForRise(m0, throttle * thrust, isp, g, rise);
     return h ? 1000.0 * h->propellant / rise : std::nan("");
   };
   const double n = b.gait.throttle * thrust / (m0 * g);

@@ -9,19 +9,19 @@
 #include "cli.hpp"
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
-#include "cliffhop/dynamics/hop_replay.hpp"
-#include "cliffhop/dynamics/hop_shooting.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
+#include "cliffhop/hop/hop_replay.hpp"
+#include "cliffhop/hop/hop_shooting.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
 namespace {
 
-using dynamics::HopSolution;
-using dynamics::HopStatus;
+using hop::HopSolution;
+using hop::HopStatus;
 
-void writeTrajectoryCsv(const std::string& path, const dynamics::HopReplay& replay) {
+void writeTrajectoryCsv(const std::string& path, const hop::HopReplay& replay) {
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "t_s,px_m,py_m,pz_m,vx_m_s,vy_m_s,vz_m_s,mass_kg,thrust_x_n,thrust_y_n,thrust_z_n,"
            "qw,qx,qy,qz,wheel_x_rad_s,wheel_y_rad_s,wheel_z_rad_s\n";
@@ -87,7 +87,7 @@ Runner addHopCommand(CLI::App& app) {
     checkOption("--across", o->across, Bounds::any(), "m");
     checkOption("--clearance", o->clearance, Bounds::nonNegative(), "m");
 
-    dynamics::HopRequest req;
+    hop::HopRequest req;
     req.robot = s.robot;
     req.gravity = dynamics::GravityField::of(s.body);
     const double r = s.robot.radius();
@@ -114,18 +114,17 @@ Runner addHopCommand(CLI::App& app) {
     }
 
     const bool ipopt_first = o->solver == "ipopt";
-    const HopSolution primary =
-        ipopt_first ? dynamics::optimizeHop(req) : dynamics::optimizeHopShooting(req);
+    const HopSolution primary = ipopt_first ? hop::optimizeHop(req) : hop::optimizeHopShooting(req);
     std::optional<HopSolution> other;
     if (!o->no_cross_check && primary.status == HopStatus::kOptimal) {
-      other = ipopt_first ? dynamics::optimizeHopShooting(req) : dynamics::optimizeHop(req);
+      other = ipopt_first ? hop::optimizeHopShooting(req) : hop::optimizeHop(req);
     }
-    std::optional<dynamics::HopReplay> replay;
-    if (primary.status == HopStatus::kOptimal) replay = dynamics::replayHop(primary, req);
-    std::optional<dynamics::BurnCoastHop> closed;
+    std::optional<hop::HopReplay> replay;
+    if (primary.status == HopStatus::kOptimal) replay = hop::replayHop(primary, req);
+    std::optional<hop::BurnCoastHop> closed;
     if (o->across == 0.0 && o->rise > 0.0 && req.gravity.isUniform()) {
-      closed = dynamics::burnCoastForRise(req.takeoffMass(), s.robot.thruster.thrust_max,
-                                          s.robot.thruster.isp, s.body.surface_gravity, o->rise);
+      closed = hop::burnCoastForRise(req.takeoffMass(), s.robot.thruster.thrust_max,
+                                     s.robot.thruster.isp, s.body.surface_gravity, o->rise);
     }
     if (replay && !o->trajectory.empty()) writeTrajectoryCsv(o->trajectory, *replay);
 
@@ -136,7 +135,7 @@ Runner addHopCommand(CLI::App& app) {
       j["rise_m"] = o->rise;
       j["across_m"] = o->across;
       j["surface"] = o->ground ? "ground" : "wall";
-      j["status"] = dynamics::toString(primary.status);
+      j["status"] = hop::toString(primary.status);
       if (!ok) j["reason"] = primary.reason;
       j["solver"] = primary.solver;
       j["propellant_kg"] = primary.propellant;
@@ -148,7 +147,7 @@ Runner addHopCommand(CLI::App& app) {
       j["wall_time_s"] = primary.solve_time_s;
       if (other) {
         j["cross_check"] = {{"solver", other->solver},
-                            {"status", dynamics::toString(other->status)},
+                            {"status", hop::toString(other->status)},
                             {"propellant_kg", other->propellant},
                             {"wall_time_s", other->solve_time_s},
                             {"difference_percent", percent(other->propellant, primary.propellant)}};

@@ -7,13 +7,13 @@
 
 #include "cli.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/vertical_reach.hpp"
+#include "cliffhop/hop/vertical_reach.hpp"
 #include "commands.hpp"
 
 namespace cliffhop::app {
 namespace {
 
-nlohmann::ordered_json toJson(const dynamics::Body& b, const dynamics::VerticalReach& r) {
+nlohmann::ordered_json toJson(const dynamics::Body& b, const hop::VerticalReach& r) {
   nlohmann::ordered_json j;
   j["body"] = b.name;
   j["gravity_model"] = choiceName(dynamics::kGravityModelNames, b.gravity_model);
@@ -65,11 +65,10 @@ Runner addReachCommand(CLI::App& app) {
     } else {
       bodies.assign(dynamics::knownBodies().begin(), dynamics::knownBodies().end());
     }
-    std::vector<dynamics::VerticalReach> results;
+    std::vector<hop::VerticalReach> results;
     results.reserve(bodies.size());
     for (const auto& b : bodies) {
-      results.push_back(
-          dynamics::verticalReach(s.robot, dynamics::GravityField::of(b), o->propellant));
+      results.push_back(hop::verticalReach(s.robot, dynamics::GravityField::of(b), o->propellant));
     }
     if (o->common.json) {
       nlohmann::ordered_json j;

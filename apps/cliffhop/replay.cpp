@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "cliffhop/dynamics/formation_tethers.hpp"
-#include "cliffhop/dynamics/tether_network.hpp"
+#include "cliffhop/formation/formation_tethers.hpp"
+#include "cliffhop/formation/tether_network.hpp"
 #include "cliffhop/terrain/terrain.hpp"
 
 namespace cliffhop::app {
@@ -230,7 +230,7 @@ nlohmann::ordered_json replayData(const planner::Plan& plan,
   j["robot_radius_m"] = sc.robot.radius();
 
   Json tethers;
-  const dynamics::TetherNetwork net(sc.tethers, plan.start_W);
+  const formation::TetherNetwork net(sc.tethers, plan.start_W);
   Json edges = Json::array();
   for (const auto& e : net.edges()) edges.push_back(Json::array({e[0], e[1]}));
   tethers["edges"] = edges;
@@ -284,7 +284,7 @@ nlohmann::ordered_json replayData(const planner::Plan& plan,
   // The hub where its springs balance for each instant's robot positions (the simulation's
   // quasi-static hub, formation_tethers.hpp, at rest: velocities only move the dampers).
   if (net.hasHub()) {
-    dynamics::FormationTethers ft(net);
+    formation::FormationTethers ft(net);
     std::vector<Eigen::Vector3d> hub(m), zero(n, Eigen::Vector3d::Zero());
     for (std::size_t i = 0; i < m; ++i) {
       hub[i] =

@@ -21,14 +21,14 @@
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/dynamics/body.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/dynamics/formation_tethers.hpp"
 #include "cliffhop/dynamics/gravity.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
-#include "cliffhop/dynamics/hop_replay.hpp"
-#include "cliffhop/dynamics/tether_network.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
-#include "cliffhop/dynamics/vertical_reach.hpp"
+#include "cliffhop/formation/formation_tethers.hpp"
+#include "cliffhop/formation/tether_network.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
+#include "cliffhop/hop/hop_replay.hpp"
+#include "cliffhop/hop/vertical_reach.hpp"
 #include "cliffhop/planner/exact_hop.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/simulation/climb_simulation.hpp"
@@ -214,13 +214,13 @@ class Reproducer {
     return n;
   }
 
-  dynamics::HopRequest wallHop(double rise) const {
+  hop::HopRequest wallHop(double rise) const {
     const double r = s_.robot.radius();
     return planner::scenarioHop(s_, Eigen::Vector3d(0.0, r, 0.0), Eigen::Vector3d(0.0, r, rise));
   }
 
-  dynamics::HopRequest groundHop(double across) const {
-    dynamics::HopRequest req = wallHop(0.0);
+  hop::HopRequest groundHop(double across) const {
+    hop::HopRequest req = wallHop(0.0);
     const double r = s_.robot.radius();
     req.start_W = Eigen::Vector3d(0.0, 0.0, r);
     req.target_W = Eigen::Vector3d(across, 0.0, r);
@@ -234,52 +234,52 @@ class Reproducer {
   // Fig. 3: a hop on level ground (top) and up the wall (bottom), each optimised by Ipopt and
   // replayed in 6-DOF with the PD attitude loop.
   void fig03() {
-    const dynamics::HopRequest wall = wallHop(kPaperHopRise);
-    const dynamics::HopSolution w = dynamics::optimizeHop(wall);
-    if (w.status != dynamics::HopStatus::kOptimal) {
+    const hop::HopRequest wall = wallHop(kPaperHopRise);
+    const hop::HopSolution w = hop::optimizeHop(wall);
+    if (w.status != hop::HopStatus::kOptimal) {
       throw std::runtime_error("the paper's wall hop could not be optimised: " + w.reason);
     }
-    const dynamics::HopReplay wr = dynamics::replayHop(w, wall);
+    const hop::HopReplay wr = hop::replayHop(w, wall);
     const auto closed =
-        dynamics::burnCoastForRise(wall.takeoffMass(), s_.robot.thruster.thrust_max,
-                                   s_.robot.thruster.isp, s_.body.surface_gravity, kPaperHopRise);
+        hop::burnCoastForRise(wall.takeoffMass(), s_.robot.thruster.thrust_max,
+                              s_.robot.thruster.isp, s_.body.surface_gravity, kPaperHopRise);
 
     // The paper gives no length for the level-ground hop: ours is the farthest one on the wall
     // hop's propellant (bisection on the optimised least-propellant distance).
     double lo = 0.2, hi = 6.0;
-    dynamics::HopSolution g;
+    hop::HopSolution g;
     for (int i = 0; i < 14; ++i) {
       const double mid = 0.5 * (lo + hi);
-      const dynamics::HopSolution t = dynamics::optimizeHop(groundHop(mid));
-      if (t.status == dynamics::HopStatus::kOptimal && t.propellant <= w.propellant) {
+      const hop::HopSolution t = hop::optimizeHop(groundHop(mid));
+      if (t.status == hop::HopStatus::kOptimal && t.propellant <= w.propellant) {
         lo = mid;
         g = t;
       } else {
         hi = mid;
       }
     }
-    if (g.status != dynamics::HopStatus::kOptimal) g = dynamics::optimizeHop(groundHop(lo));
-    const dynamics::HopRequest ground = groundHop(lo);
-    const dynamics::HopReplay gr = dynamics::replayHop(g, ground);
+    if (g.status != hop::HopStatus::kOptimal) g = hop::optimizeHop(groundHop(lo));
+    const hop::HopRequest ground = groundHop(lo);
+    const hop::HopReplay gr = hop::replayHop(g, ground);
 
     Figure f = figure(
         "fig03", "Fig. 3",
         "A rocket hop on level ground (top) and up a vertical wall (bottom), " + bodyName(),
         "Trajectories of the robot's ballistic hop on a horizontal plane and up a vertical wall "
         "on Mars (g = 3.71 m/s^2): 1.27 m up the wall in 1.5 s on 5 g of propellant.",
-        "dynamics::optimizeHop (Ipopt collocation, least propellant) from rest to the target, "
-        "then dynamics::replayHop: the profile flown in the 6-DOF model with the PD attitude "
+        "hop::optimizeHop (Ipopt collocation, least propellant) from rest to the target, "
+        "then hop::replayHop: the profile flown in the 6-DOF model with the PD attitude "
         "loop of eq. 1 through the reaction wheels. The ground hop's length is the farthest "
         "one on the wall hop's propellant (bisection).");
     Dataset d = dataset("trajectory", "fig03.csv",
                         {"hop", "source", "t_s", "x_m", "y_m", "z_m", "thrust_n", "mass_kg"});
-    auto addNodes = [&](const std::string& hop, const dynamics::HopSolution& sol) {
+    auto addNodes = [&](const std::string& hop, const hop::HopSolution& sol) {
       for (const auto& n : sol.nodes) {
         d.rows.push_back(Json::array(
             {hop, "optimised", n.t, n.p_W.x(), n.p_W.y(), n.p_W.z(), n.thrust_W.norm(), n.mass}));
       }
     };
-    auto addReplay = [&](const std::string& hop, const dynamics::HopReplay& rep) {
+    auto addReplay = [&](const std::string& hop, const hop::HopReplay& rep) {
       for (const auto& smp : rep.samples) {
         const auto& x = smp.state;
         d.rows.push_back(Json::array({hop, "6-DOF replay", smp.t, x.p_W.x(), x.p_W.y(), x.p_W.z(),
@@ -347,7 +347,7 @@ class Reproducer {
         "fig04", "Fig. 4",
         "Height of one vertical hop on 5 g of propellant on Phobos, Ceres, the Moon and Mars",
         "Vertical distance travelled in a single 5 g hop on Phobos, Ceres, the Moon and Mars.",
-        "dynamics::verticalReach: a full-thrust burn of 5 g straight up and a coast to the "
+        "hop::verticalReach: a full-thrust burn of 5 g straight up and a coast to the "
         "apex; uniform gravity on Mars, the Moon and Earth (closed form), inverse-square on "
         "Ceres and Phobos (integrated burn, energy for the coast), escape flagged.");
     Dataset d =
@@ -358,8 +358,8 @@ class Reproducer {
     std::string summary;
     std::string phobos;
     for (const auto& b : dynamics::knownBodies()) {
-      const dynamics::VerticalReach r =
-          dynamics::verticalReach(s_.robot, dynamics::GravityField::of(b), kPaperHopPropellant);
+      const hop::VerticalReach r =
+          hop::verticalReach(s_.robot, dynamics::GravityField::of(b), kPaperHopPropellant);
       const bool uniform = b.gravity_model == dynamics::GravityModel::kUniform;
       d.rows.push_back(Json::array(
           {b.name, b.surface_gravity, uniform ? "uniform" : "inverse-square", r.lifts, r.escapes,
@@ -367,7 +367,7 @@ class Reproducer {
            r.burnout_speed, num(r.escape_speed)}));
       if (b.name == s_.body.name) body_rise = r.rise;
       if (!uniform && r.lifts && !r.escapes && b.name == "phobos") {
-        const dynamics::VerticalReach flat = dynamics::verticalReach(
+        const hop::VerticalReach flat = hop::verticalReach(
             s_.robot, dynamics::GravityField::uniform(b.surface_gravity), kPaperHopPropellant);
         phobos = " (uniform g would give " + fmt(flat.rise, 4) + " m, inverse-square gives " +
                  fmt(r.rise, 4) + " m)";
@@ -617,8 +617,8 @@ class Reproducer {
     shots.emplace_back("(g) robot 4 at rest, hops back", slip.recovery_start);
     shots.emplace_back("(h) robot 4 grips again", slip.recovered_time);
 
-    const dynamics::TetherNetwork net(plan.scenario.tethers, plan.start_W);
-    dynamics::FormationTethers ft(net);
+    const formation::TetherNetwork net(plan.scenario.tethers, plan.start_W);
+    formation::FormationTethers ft(net);
     Figure f = figure(
         "fig09", "Fig. 9",
         "The climbing sequence: each robot hops in turn; robot 4 fails to grip and is held",
@@ -628,7 +628,7 @@ class Reproducer {
         "planner::planFixedGait (the paper's gait, 1.27 m hops, every stance checked, every hop "
         "by Ipopt) on the flat wall, 30 engaged spines a grip; simulation::simulateClimb with "
         "robot 4 failing its first grip; the hub of the tethers from "
-        "dynamics::FormationTethers at each snapshot.");
+        "formation::FormationTethers at each snapshot.");
     Dataset pos =
         dataset("positions", "fig09.csv", {"snapshot", "t_s", "node", "x_m", "y_m", "z_m"});
     Dataset teth =
@@ -637,7 +637,7 @@ class Reproducer {
     const std::vector<Eigen::Vector3d> zero(plan.start_W.size(), Eigen::Vector3d::Zero());
     for (const auto& [label, t] : shots) {
       const simulation::SimulationSample& smp = sampleAt(sim, t);
-      const dynamics::FormationTetherState& st = ft.evaluate(smp.robots, zero);
+      const formation::FormationTetherState& st = ft.evaluate(smp.robots, zero);
       for (std::size_t k = 0; k < smp.robots.size(); ++k) {
         const auto& p = smp.robots[k];
         pos.rows.push_back(Json::array({label, smp.t, robotName(k), p.x(), p.y(), p.z()}));

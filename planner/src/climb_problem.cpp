@@ -73,7 +73,7 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   goal_z_ = z0_ + goal_height_;
   per_metre_ = objective_.propellant * costs_.leastPropellantPerMetre(scenario_.robot.dryMass()) +
                objective_.time * costs_.leastTimePerMetre();
-  const dynamics::TetherNetwork net(scenario_.tethers, checker_.centres(start_));
+  const formation::TetherNetwork net(scenario_.tethers, checker_.centres(start_));
   for (const std::array<int, 2>& e : net.edges()) {
     if (e[0] == 0 || e[1] == 0) {
       hub_robots_.push_back(std::max(e[0], e[1]) - 1);
@@ -414,7 +414,7 @@ StanceVerdict ClimbProblem::arrive(std::span<const std::uint32_t> stance) const 
 }
 
 StanceVerdict ClimbProblem::leave(std::span<const std::uint32_t> stance,
-                                  dynamics::RobotMask hopping) const {
+                                  formation::RobotMask hopping) const {
   if (leave_cached_ && hopping == leave_mask_ &&
       std::equal(stance.begin(), stance.end(), leave_stance_.begin(), leave_stance_.end())) {
     return leave_verdict_;

@@ -1,22 +1,22 @@
 #include "cliffhop/planner/exact_hop.hpp"
 
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
-#include "cliffhop/dynamics/hop_replay.hpp"
-#include "cliffhop/dynamics/hop_shooting.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
+#include "cliffhop/hop/hop_replay.hpp"
+#include "cliffhop/hop/hop_shooting.hpp"
 
 namespace cliffhop::planner {
 
-dynamics::HopOptimizerOptions exactHopOptions() {
-  dynamics::HopOptimizerOptions options;
+hop::HopOptimizerOptions exactHopOptions() {
+  hop::HopOptimizerOptions options;
   options.ipopt.max_iterations = kExactHopIpoptIterations;
   options.ipopt.options.push_back({"max_resto_iter", "5"});
   return options;
 }
 
-dynamics::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
-                                 const Eigen::Vector3d& target_W, double mass) {
-  dynamics::HopRequest req;
+hop::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
+                            const Eigen::Vector3d& target_W, double mass) {
+  hop::HopRequest req;
   req.robot = s.robot;
   req.mass = mass;
   req.gravity = dynamics::GravityField::of(s.body);
@@ -30,22 +30,20 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
                                         std::uint32_t from, std::uint32_t to, double mass,
                                         double start_time, std::string& why) {
   const double r = s.robot.radius();
-  dynamics::HopRequest req =
-      scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
+  hop::HopRequest req = scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
   req.terrain = sites.clearance();
   // A hop that Ipopt has not solved in kExactHopIpoptIterations is one it stalls on (about rough
   // rock); the shooting below then answers in milliseconds.
-  dynamics::HopSolution hop = dynamics::optimizeHop(req, exactHopOptions());
-  if (hop.status == dynamics::HopStatus::kNotConverged ||
-      hop.status == dynamics::HopStatus::kInfeasible) {
+  hop::HopSolution hop = hop::optimizeHop(req, exactHopOptions());
+  if (hop.status == hop::HopStatus::kNotConverged || hop.status == hop::HopStatus::kInfeasible) {
     // Ipopt's collocation stalls on a few hops about rough rock (a local infeasibility of the
     // clearance rows): the second optimiser, shooting (coast-only, then with a braking burn),
     // from its own guess.
-    dynamics::HopSolution shot = dynamics::optimizeHopShooting(req);
-    if (shot.status == dynamics::HopStatus::kOptimal) hop = std::move(shot);
+    hop::HopSolution shot = hop::optimizeHopShooting(req);
+    if (shot.status == hop::HopStatus::kOptimal) hop = std::move(shot);
   }
   const Eigen::Vector3d& p = sites.site(to).position;
-  if (hop.status != dynamics::HopStatus::kOptimal) {
+  if (hop.status != hop::HopStatus::kOptimal) {
     why = "robot " + std::to_string(robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) + ", " +
           formatNumber(p.z(), 4) + ") cannot be made: " + hop.reason;
     return std::nullopt;
@@ -68,11 +66,11 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   ph.propellant = hop.propellant;
   ph.mass_before = mass;
   ph.solver = hop.solver;
-  for (const dynamics::HopNode& node : hop.nodes) ph.thrust.push_back({node.t, node.thrust_W});
+  ph.thrust = hop.thrustProfile();
   // Can the robot fly it? Its replay in the 6-DOF model with the PD loop (microseconds).
-  dynamics::ReplayOptions replay;
+  hop::ReplayOptions replay;
   replay.sample_interval = 0.0;
-  const dynamics::HopReplay flown = dynamics::replayHop(hop, req, replay);
+  const hop::HopReplay flown = hop::replayHop(hop, req, replay);
   if (flown.ok) {
     ph.flown_miss = flown.landing_error;
     ph.flown_pointing_error_deg = flown.max_pointing_error_deg;

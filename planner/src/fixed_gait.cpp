@@ -86,7 +86,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
     // One round: groups of hop_at_once robots in order, each group hopping together.
     for (int g0 = 0; g0 < n; g0 += o.hop_at_once) {
       const int g1 = std::min(n, g0 + o.hop_at_once);
-      const dynamics::RobotMask hopping = dynamics::robotRange(g0, g1);
+      const formation::RobotMask hopping = formation::robotRange(g0, g1);
       const double heaviest = *std::max_element(mass.begin(), mass.end());
       const StanceVerdict before = checker.check(stance, heaviest, hopping);
       if (!before.valid()) {

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <limits>
 
-#include "cliffhop/dynamics/hop_shooting.hpp"
+#include "cliffhop/hop/hop_shooting.hpp"
 
 namespace cliffhop::planner {
 
 HopCostModel::HopCostModel(const dynamics::RobotParams& robot,
-                           const dynamics::GravityField& gravity, const dynamics::HopLimits& limits,
+                           const dynamics::GravityField& gravity, const hop::HopLimits& limits,
                            const HopTableGrid& grid)
     : grid_(grid) {
   n_rise_ = static_cast<int>(std::lround((grid.rise_max - grid.rise_min) / grid.rise_step)) + 1;
@@ -32,7 +32,7 @@ HopCostModel::HopCostModel(const dynamics::RobotParams& robot,
           table_[static_cast<std::size_t>((k * n_rise_ + i) * n_across_ + j)] = HopCost{0.0, 0.0};
           continue;
         }
-        dynamics::HopRequest req;
+        hop::HopRequest req;
         req.robot = robot;
         req.mass = masses_[static_cast<std::size_t>(k)];
         req.gravity = gravity;
@@ -41,8 +41,8 @@ HopCostModel::HopCostModel(const dynamics::RobotParams& robot,
         req.target_W = Eigen::Vector3d(across, robot.radius(), rise);
         // Level, sideways and downward hops land too fast on a coast: these end with a
         // braking burn (Brake::kWhenNeeded, as the exact hop does).
-        const dynamics::HopSolution s = dynamics::optimizeHopShooting(req);
-        if (s.status != dynamics::HopStatus::kOptimal) continue;
+        const hop::HopSolution s = hop::optimizeHopShooting(req);
+        if (s.status != hop::HopStatus::kOptimal) continue;
         table_[static_cast<std::size_t>((k * n_rise_ + i) * n_across_ + j)] =
             HopCost{s.propellant, s.flight_time};
         if (rise > 0.0) {

@@ -19,7 +19,7 @@ void Scenario::resolve() {
   }
   try {
     tethers.validate();
-    (void)dynamics::resolveTetherEdges(tethers, formation.robots);
+    (void)formation::resolveTetherEdges(tethers, formation.robots);
   } catch (const InputError& e) {
     throw e.underKey("tethers");
   }

@@ -27,7 +27,7 @@ std::optional<std::uint32_t> SiteSource::nearestUsable(const Eigen::Vector3d& p,
 }
 
 FlatWallSites::FlatWallSites(double x_min, double x_max, double z_min, double z_max, double spacing,
-                             const dynamics::GripCapacity& grip, double p_grip)
+                             const formation::GripCapacity& grip, double p_grip)
     : x0_(x_min), z0_(z_min), spacing_(spacing) {
   if (!(spacing > 0.0) || !std::isfinite(spacing)) {
     throw InputError("must be > 0 m, got " + formatNumber(spacing), "spacing_m");
@@ -77,8 +77,8 @@ FlatWallSites flatWallFor(const Scenario& s, double spines, double z_top, double
           z_min - 0.5,
           z_top,
           spacing,
-          dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
-                                            s.microspines.pull_off_fraction)};
+          formation::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
+                                             s.microspines.pull_off_fraction)};
 }
 
 }  // namespace cliffhop::planner

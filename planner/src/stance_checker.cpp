@@ -4,8 +4,8 @@
 #include <limits>
 #include <utility>
 
-#include "cliffhop/dynamics/tether_catch.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/formation/tether_catch.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
 
 namespace cliffhop::planner {
 
@@ -62,7 +62,7 @@ std::vector<Eigen::Vector3d> StanceChecker::centres(std::span<const std::uint32_
 }
 
 StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double mass,
-                                   dynamics::RobotMask hopping) const {
+                                   formation::RobotMask hopping) const {
   const int n = static_cast<int>(stance.size());
   const double g = scenario_.body.surface_gravity;
   for (int r = 0; r < n; ++r) {
@@ -83,21 +83,22 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
   }
   // A stance that stretches a robot-to-robot tether beyond its stop is not a stance.
   // The scenario's tethers were checked when it was made: only the stance can be wrong here.
-  const dynamics::StanceNetwork at = dynamics::TetherNetwork::atStance(scenario_.tethers, pos);
+  const formation::StanceNetwork at = formation::TetherNetwork::atStance(scenario_.tethers, pos);
   if (at.stretched) {
     return rejected(StanceCode::kTetherOverStretched, "tethers: " + at.stretched->describe());
   }
-  const dynamics::TetherNetwork& net = *at.network;
-  std::vector<dynamics::GripCapacity> grips;
+  const formation::TetherNetwork& net = *at.network;
+  std::vector<formation::GripCapacity> grips;
   grips.reserve(stance.size());
   for (std::uint32_t s : stance) grips.push_back(sites_.site(s).grip);
 
-  const dynamics::StaticsSolution eq = dynamics::solveStatics(net, dynamics::allRobots(n), mass, g);
-  if (eq.status != dynamics::StaticsStatus::kConverged) {
-    return rejected(eq.status == dynamics::StaticsStatus::kOverStretched
+  const formation::StaticsSolution eq =
+      formation::solveStatics(net, formation::allRobots(n), mass, g);
+  if (eq.status != formation::StaticsStatus::kConverged) {
+    return rejected(eq.status == formation::StaticsStatus::kOverStretched
                         ? StanceCode::kEquilibriumOverStretched
                         : StanceCode::kStaticsFailed,
-                    std::string("equilibrium: ") + dynamics::toString(eq.status));
+                    std::string("equilibrium: ") + formation::toString(eq.status));
   }
   StanceVerdict v;
   v.equilibrium_margin = std::numeric_limits<double>::infinity();
@@ -114,33 +115,33 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
   }
   v.contingency_margin = std::numeric_limits<double>::infinity();
   if (hopping != 0) {
-    const dynamics::CascadeResult c = dynamics::solveCascade(net, hopping, grips, mass, g);
-    if (c.status != dynamics::CascadeStatus::kStable || !c.release_order.empty()) {
+    const formation::CascadeResult c = formation::solveCascade(net, hopping, grips, mass, g);
+    if (c.status != formation::CascadeStatus::kStable || !c.release_order.empty()) {
       v.code = !c.release_order.empty() ? StanceCode::kContingencyAnchorOverloaded
-               : c.status == dynamics::CascadeStatus::kOverStretched
+               : c.status == formation::CascadeStatus::kOverStretched
                    ? StanceCode::kContingencyOverStretched
                    : StanceCode::kContingencyNoEquilibrium;
       v.reason = std::string(kContingencyWords) + ", " +
                  (c.release_order.empty()
-                      ? std::string(dynamics::toString(c.status))
+                      ? std::string(formation::toString(c.status))
                       : "robot " + std::to_string(c.release_order.front()) + " lets go");
       return v;
     }
     for (int r = 0; r < n; ++r) {
-      if (dynamics::contains(hopping, r)) continue;
+      if (formation::contains(hopping, r)) continue;
       const double u = c.utilisation[static_cast<std::size_t>(r)];
       v.contingency_margin = std::min(v.contingency_margin,
                                       u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
     }
     if (options_.dynamic_catch) {
-      const dynamics::CatchResult k = dynamics::simulateCatch(net, hopping, mass, g);
-      if (k.status != dynamics::CatchStatus::kCaught) {
+      const formation::CatchResult k = formation::simulateCatch(net, hopping, mass, g);
+      if (k.status != formation::CatchStatus::kCaught) {
         v.code = StanceCode::kCatchFailed;
-        v.reason = std::string("dynamic catch: ") + dynamics::toString(k.status);
+        v.reason = std::string("dynamic catch: ") + formation::toString(k.status);
         return v;
       }
       for (int r = 0; r < n; ++r) {
-        if (dynamics::contains(hopping, r)) continue;
+        if (formation::contains(hopping, r)) continue;
         const double u = grips[static_cast<std::size_t>(r)].utilisation(
             k.peak_wall_force[static_cast<std::size_t>(r)]);
         v.contingency_margin = std::min(

@@ -77,7 +77,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     if (!out.path.empty()) {
       const std::vector<std::uint32_t>& prev = out.path.back().stance;
       int moved = 0;
-      const dynamics::RobotMask mask = ompl_climb::movedRobots(prev, st.stance, moved);
+      const formation::RobotMask mask = ompl_climb::movedRobots(prev, st.stance, moved);
       for (int r : st.robots) {
         const auto rs = static_cast<std::size_t>(r);
         st.costs.push_back(problem->hop(prev[rs], st.stance[rs]).value_or(HopCost{}));

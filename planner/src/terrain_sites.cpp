@@ -45,8 +45,8 @@ TerrainSites::TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, doub
     p.position = g.position;
     p.normal = g.normal;
     p.usable = g.usable;
-    p.grip =
-        dynamics::GripCapacity{g.shear_capacity, g.pull_off_capacity, dynamics::GripCapacity::kInf};
+    p.grip = formation::GripCapacity{g.shear_capacity, g.pull_off_capacity,
+                                     formation::GripCapacity::kInf};
     if (g.force_std > 0.0) {
       p.p_grip = 0.5 * std::erfc(-(g.force_mean - weight) / (g.force_std * std::sqrt(2.0)));
     } else {

@@ -8,12 +8,12 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
-#include "cliffhop/dynamics/formation_tethers.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
 #include "cliffhop/dynamics/integrator.hpp"
 #include "cliffhop/dynamics/robot_model.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
 #include "cliffhop/dynamics/thrust_follower.hpp"
+#include "cliffhop/formation/formation_tethers.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/planner/exact_hop.hpp"
 
 namespace cliffhop::simulation {
@@ -76,8 +76,8 @@ class Climb {
         tethers_(net_),
         dopri_(o.integrator) {
     const double spines = plan.wall_spines.value_or(o.default_wall_spines);
-    grip_ = dynamics::GripCapacity::isotropic(spines * plan.scenario.microspines.capacity_mean,
-                                              plan.scenario.microspines.pull_off_fraction);
+    grip_ = formation::GripCapacity::isotropic(spines * plan.scenario.microspines.capacity_mean,
+                                               plan.scenario.microspines.pull_off_fraction);
     const auto n = plan.start_W.size();
     robots_.resize(n);
     grips_.assign(n, grip_);
@@ -103,7 +103,7 @@ class Climb {
  private:
   // What an anchor on site \p site holds: the site's own grip when the options name the
   // plan's sites, else the flat wall's.
-  [[nodiscard]] dynamics::GripCapacity gripOf(long site) const {
+  [[nodiscard]] formation::GripCapacity gripOf(long site) const {
     if (o_.sites && site >= 0 && static_cast<std::size_t>(site) < o_.sites->size()) {
       return o_.sites->site(static_cast<std::size_t>(site)).grip;
     }
@@ -246,7 +246,7 @@ class Climb {
     std::size_t landings;
     SimulationResult out;  // without its samples
     std::size_t samples;
-    dynamics::FormationTethers tethers;
+    formation::FormationTethers tethers;
     std::string first_let_go;
   };
   [[nodiscard]] Snapshot snapshot() {
@@ -285,11 +285,11 @@ class Climb {
   const planner::Plan& plan_;
   const SimulationOptions& o_;
   dynamics::RobotModel model_;
-  dynamics::TetherNetwork net_;
-  dynamics::FormationTethers tethers_;
+  formation::TetherNetwork net_;
+  formation::FormationTethers tethers_;
   dynamics::Dopri5<State> dopri_;
-  dynamics::GripCapacity grip_{};
-  std::vector<dynamics::GripCapacity> grips_;  // per robot, of the site it holds
+  formation::GripCapacity grip_{};
+  std::vector<formation::GripCapacity> grips_;  // per robot, of the site it holds
   const Eigen::Matrix3d along_wall_{Eigen::Vector3d(1.0, 0.0, 1.0).asDiagonal()};
   std::vector<Robot> robots_;
   std::vector<std::size_t> moving_;
@@ -624,7 +624,7 @@ bool Climb::fly(const std::vector<std::size_t>& group) {
 std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, double aim,
                                                  std::string& why, double* miss_out) {
   Robot& b = robots_[r];
-  dynamics::HopRequest req = planner::scenarioHop(plan_.scenario, b.s.p_W, b.target, b.s.mass);
+  hop::HopRequest req = planner::scenarioHop(plan_.scenario, b.s.p_W, b.target, b.s.mass);
   if (o_.sites) {
     req.terrain = o_.sites->clearance();  // a plan's terrain, not the plane y = 0
     // It starts where it is, which may overlap the rock's model (a touchdown is the end of a
@@ -635,19 +635,18 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
   // A correction or a re-solve is optional: an Ipopt solve that stalls is given up where the
   // planner's exact hops give up, the robot staying where it gripped or flying its plan.
   const bool optional = flight == Flight::kCorrection || flight == Flight::kReplanned;
-  const dynamics::HopOptimizerOptions options =
-      optional ? planner::exactHopOptions() : dynamics::HopOptimizerOptions{};
+  const hop::HopOptimizerOptions options =
+      optional ? planner::exactHopOptions() : hop::HopOptimizerOptions{};
   const Eigen::Vector3d site = b.target;
   std::vector<dynamics::ThrustNode> profile;
   double best = std::numeric_limits<double>::infinity();
   for (int attempt = 0; attempt < kAimIterations; ++attempt) {
-    const dynamics::HopSolution hop = dynamics::optimizeHop(req, options);
-    if (hop.status != dynamics::HopStatus::kOptimal) {
+    const hop::HopSolution hop = hop::optimizeHop(req, options);
+    if (hop.status != hop::HopStatus::kOptimal) {
       if (profile.empty()) why = hop.reason;
       break;
     }
-    std::vector<dynamics::ThrustNode> trial;
-    for (const auto& n : hop.nodes) trial.push_back({n.t, n.thrust_W});
+    const std::vector<dynamics::ThrustNode> trial = hop.thrustProfile();
     const Snapshot saved = snapshot();
     takeOff(r, trial, t_, b.s.p_W, site, flight);
     bool flew = fly({r});

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/core/error.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 
 namespace cliffhop::analysis {
 namespace {
@@ -28,8 +28,8 @@ TEST(Budget, MassAwareAccountingClimbsFarther) {
   EXPECT_GT(aware.climb, paper.climb * 1.1);
   EXPECT_LT(aware.last_hop_propellant, aware.first_hop_propellant);
   // The last hop is made at (nearly) the dry mass: check it against the closed form there.
-  const auto last = dynamics::burnCoastForRise(aware.final_mass + aware.last_hop_propellant, 15.99,
-                                               340.2, 3.71, 1.27);
+  const auto last =
+      hop::burnCoastForRise(aware.final_mass + aware.last_hop_propellant, 15.99, 340.2, 3.71, 1.27);
   EXPECT_NEAR(aware.last_hop_propellant, last->propellant, 1e-12);
   EXPECT_NEAR(aware.final_mass, 2.0 + aware.propellant_left, 1e-9);
   EXPECT_LT(aware.propellant_left, aware.last_hop_propellant);

@@ -8,7 +8,7 @@
 
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 
 namespace cliffhop::analysis {
@@ -31,7 +31,7 @@ TEST(GaitPhysics, PropellantPerMetreFallsAsTheInverseSquareRootOfTheRise) {
   // m_p / d = (m / c) sqrt(2 g / d) sqrt(n / (n - 1)).
   double prev = std::numeric_limits<double>::infinity();
   for (double d : {0.25, 0.5, 1.0, 1.27, 2.0, 3.0, 4.0}) {
-    const double exact = dynamics::burnCoastForRise(kM, kT, kIsp, kG, d)->propellant / d;
+    const double exact = hop::burnCoastForRise(kM, kT, kIsp, kG, d)->propellant / d;
     const double est = burnCoastPropellantPerMetre(kM, kT, kIsp, kG, d);
     EXPECT_LT(exact, prev) << d;  // longer hops are cheaper per metre
     prev = exact;
@@ -40,15 +40,15 @@ TEST(GaitPhysics, PropellantPerMetreFallsAsTheInverseSquareRootOfTheRise) {
     EXPECT_LT(exact, est) << d;
     EXPECT_LT(est / exact - 1.0, burnt) << d;
     // Doubling the rise cuts the cost per metre by sqrt(2), a little more with the mass loss.
-    const double twice = dynamics::burnCoastForRise(kM, kT, kIsp, kG, 2.0 * d)->propellant / d / 2;
+    const double twice = hop::burnCoastForRise(kM, kT, kIsp, kG, 2.0 * d)->propellant / d / 2;
     const double slope = std::log(twice / exact) / std::log(2.0);
     EXPECT_NEAR(slope, -0.5, 2.0 * burnt) << d;
     EXPECT_LT(slope, -0.5) << d;
   }
   // The gravity loss sqrt(n / (n - 1)): per metre, less thrust costs more.
   for (double throttle : {0.75, 0.8, 0.9}) {
-    const double full = dynamics::burnCoastForRise(kM, kT, kIsp, kG, 1.27)->propellant;
-    const double part = dynamics::burnCoastForRise(kM, throttle * kT, kIsp, kG, 1.27)->propellant;
+    const double full = hop::burnCoastForRise(kM, kT, kIsp, kG, 1.27)->propellant;
+    const double part = hop::burnCoastForRise(kM, throttle * kT, kIsp, kG, 1.27)->propellant;
     const double n = kT / (kM * kG), nt = throttle * n;
     EXPECT_GT(part, full);
     EXPECT_NEAR(part / full, std::sqrt(nt / (nt - 1.0) / (n / (n - 1.0))), 0.01 * part / full)
@@ -204,7 +204,7 @@ TEST(GaitOptimizer, TheLimitIsTheOneTheStanceCodeSays) {
   // Grips that hold anything, robots chained: robot 1 hops 1.5 m above robot 2 and their 3 m
   // tether stops it.
   planner::Scenario chained = paper;
-  chained.tethers.topology = dynamics::TetherTopology::kChain;
+  chained.tethers.topology = formation::TetherTopology::kChain;
   GaitSearchOptions strong;
   strong.wall_spines = 1000.0;
   const RiseBound c = riseBound(chained, 3.0, 1, strong);
@@ -245,8 +245,8 @@ TEST(GaitOptimizer, TheFixedGaitPlannerAgreesOnTheBound) {
   const RiseBound b = riseBound(s, 3.0, 1, GaitSearchOptions{});
   const planner::FlatWallSites sites(
       -0.2, 1.7, -0.2, 9.0, 0.01,
-      dynamics::GripCapacity::isotropic(30.0 * s.microspines.capacity_mean,
-                                        s.microspines.pull_off_fraction));
+      formation::GripCapacity::isotropic(30.0 * s.microspines.capacity_mean,
+                                         s.microspines.pull_off_fraction));
   planner::FixedGaitOptions o;
   o.hop_rise = std::floor(b.rise_max * 100.0) / 100.0 - 0.01;
   const planner::PlanResult ok = planner::planFixedGait(s, sites, 2.0 * o.hop_rise, o);

@@ -52,7 +52,7 @@ MonteCarloOptions row(int robots, int failing, std::vector<int> spines, std::int
 // A pooled model holding a fixed total load, whatever the formation.
 FunctionLoadModel pooledLoad(double load) {
   return FunctionLoadModel("pooled", true,
-                           [load](int, dynamics::RobotMask) { return std::vector<double>{load}; });
+                           [load](int, formation::RobotMask) { return std::vector<double>{load}; });
 }
 
 InputError optionError(const MonteCarloOptions& o) {
@@ -87,8 +87,8 @@ TEST(WilsonInterval, HandComputedCases) {
 }
 
 TEST(FailingSets, AreTheCombinationsInMaskOrder) {
-  EXPECT_EQ(failingSets(3, 1), (std::vector<dynamics::RobotMask>{1, 2, 4}));
-  EXPECT_EQ(failingSets(4, 2), (std::vector<dynamics::RobotMask>{3, 5, 6, 9, 10, 12}));
+  EXPECT_EQ(failingSets(3, 1), (std::vector<formation::RobotMask>{1, 2, 4}));
+  EXPECT_EQ(failingSets(4, 2), (std::vector<formation::RobotMask>{3, 5, 6, 9, 10, 12}));
   EXPECT_EQ(failingSets(8, 2).size(), 28u);
 }
 
@@ -239,7 +239,7 @@ TEST(MonteCarlo, RowsAreSortedAndPairsWithTooManyFailingSkipped) {
 TEST(MonteCarlo, PerAnchorCascadeOnAHandMadeTable) {
   const double inf = std::numeric_limits<double>::infinity();
   int calls = 0;
-  const FunctionLoadModel model("table", false, [&](int robots, dynamics::RobotMask f) {
+  const FunctionLoadModel model("table", false, [&](int robots, formation::RobotMask f) {
     ++calls;
     EXPECT_EQ(robots, 3);
     switch (f) {
@@ -265,7 +265,7 @@ TEST(MonteCarlo, PerAnchorCascadeOnAHandMadeTable) {
 // Symmetric table: each anchor of two holds 1.25, the last one 1.9:
 // P = 0.25^2 + 2 * 0.25 * 0.75 * (0.65 / 0.75) = 0.3875.
 TEST(MonteCarlo, PerAnchorCascadeSymmetric) {
-  const FunctionLoadModel model("table", false, [](int, dynamics::RobotMask f) {
+  const FunctionLoadModel model("table", false, [](int, formation::RobotMask f) {
     return std::popcount(f) == 1 ? std::vector<double>{1.25, 1.25} : std::vector<double>{1.9};
   });
   const FailureRow f = runMonteCarlo(row(3, 1, {1}, 300000), model).rows.at(0);
@@ -278,7 +278,7 @@ TEST(MonteCarlo, PerAnchorCascadeSymmetric) {
 // order: the same counts.
 TEST(MonteCarlo, OneAnchorPerAnchorEqualsShared) {
   const SharedLoadModel shared(3.0, 3.71);
-  const FunctionLoadModel single("single", false, [](int robots, dynamics::RobotMask f) {
+  const FunctionLoadModel single("single", false, [](int robots, formation::RobotMask f) {
     return std::vector<double>(static_cast<std::size_t>(robots - std::popcount(f)),
                                robots * 3.0 * 3.71);
   });
@@ -293,12 +293,12 @@ TEST(MonteCarlo, OneAnchorPerAnchorEqualsShared) {
 }
 
 TEST(MonteCarlo, ModelErrorsAreBugsNotInput) {
-  const FunctionLoadModel wrong("wrong", false, [](int, dynamics::RobotMask) {
+  const FunctionLoadModel wrong("wrong", false, [](int, formation::RobotMask) {
     return std::vector<double>{1.0};  // one load for two anchors
   });
   EXPECT_THROW((void)runMonteCarlo(row(3, 1, {1}, 10), wrong), std::invalid_argument);
   const FunctionLoadModel nan(
-      "nan", true, [](int, dynamics::RobotMask) { return std::vector<double>{std::nan("")}; });
+      "nan", true, [](int, formation::RobotMask) { return std::vector<double>{std::nan("")}; });
   EXPECT_THROW((void)runMonteCarlo(row(3, 1, {1}, 10), nan), std::invalid_argument);
 }
 

@@ -9,8 +9,8 @@
 #include <utility>
 
 #include "cliffhop/core/error.hpp"
-#include "cliffhop/dynamics/tether_catch.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/formation/tether_catch.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
 
 namespace cliffhop::analysis {
 namespace {
@@ -35,7 +35,7 @@ TEST(TetherLoadModel, TwoRobotsHoldTwoWeightsLikeTheSharedModel) {
   const planner::Scenario s = planner::defaultScenario();
   const TetherLoadModel m(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(m.name(), "tethered");
-  for (dynamics::RobotMask f : {dynamics::RobotMask{0b01}, dynamics::RobotMask{0b10}}) {
+  for (formation::RobotMask f : {formation::RobotMask{0b01}, formation::RobotMask{0b10}}) {
     const auto loads = m.anchorLoads(2, f);
     ASSERT_EQ(loads.size(), 1u);
     EXPECT_NEAR(loads[0], 2.0 * kW, 1e-9) << f;
@@ -47,7 +47,7 @@ TEST(TetherLoadModel, DynamicPeakOfTwoRobotsIsTheSnatchLoad) {
   // falls past robot 2 to L0 + x below it. Undamped, energy balance:
   // k x^2 / 2 = k s0^2 / 2 + m g (1.5 + L0 + x).
   planner::Scenario s = tautX();
-  s.tethers.topology = dynamics::TetherTopology::kChain;
+  s.tethers.topology = formation::TetherTopology::kChain;
   s.tethers.damping = 0.0;
   const TetherLoadModel m(TetherLoadModel::Kind::kDynamic, s);
   EXPECT_EQ(m.name(), "dynamic");
@@ -122,8 +122,8 @@ TEST(TetherLoadModel, TheLoadsFormationFailureMdQuotes) {
   EXPECT_NEAR(x[1], 22.3, kDocTol);
   EXPECT_NEAR(x[2], 11.1, kDocTol);
   EXPECT_NEAR(4.0 * kW / 3.0, 14.8, kDocTol);  // the shared model's share
-  const dynamics::StaticsSolution eq = dynamics::solveStatics(statics.network(4), 0b1110, m, g);
-  ASSERT_EQ(eq.status, dynamics::StaticsStatus::kConverged);
+  const formation::StaticsSolution eq = formation::solveStatics(statics.network(4), 0b1110, m, g);
+  ASSERT_EQ(eq.status, formation::StaticsStatus::kConverged);
   const Eigen::Vector3d hub = eq.nodes[0];
   EXPECT_NEAR(hub.x(), 0.0, 1e-6);  // robot 3 is at x = 0, z = 1.5
   EXPECT_LT(hub.z(), 0.0);
@@ -152,10 +152,10 @@ TEST(TetherLoadModel, TheLoadsFormationFailureMdQuotes) {
   EXPECT_NEAR(massless, 97.7, kDocTol);
   double previous = std::numeric_limits<double>::infinity();
   for (const auto& [fraction, doc] : {std::pair{1e-3, 111.4}, std::pair{1e-5, 102.4}}) {
-    dynamics::CatchOptions o;
+    formation::CatchOptions o;
     o.hub_mass_fraction = fraction;
-    const dynamics::CatchResult r = dynamics::simulateCatch(u.network(2), 0b01, m, g, o);
-    ASSERT_EQ(r.status, dynamics::CatchStatus::kCaught);
+    const formation::CatchResult r = formation::simulateCatch(u.network(2), 0b01, m, g, o);
+    ASSERT_EQ(r.status, formation::CatchStatus::kCaught);
     EXPECT_NEAR(r.peak_load[1], doc, kDocTol) << "hub fraction " << fraction;
     EXPECT_LT(r.peak_load[1], previous);
     EXPECT_GT(r.peak_load[1], massless);
@@ -180,7 +180,7 @@ TEST(TetherLoadModel, HooksCannotHoldSidewaysPulls) {
 
 TEST(TetherLoadModel, FormationsWithoutAValidNetworkAreInputErrors) {
   planner::Scenario s = planner::defaultScenario();
-  s.tethers.topology = dynamics::TetherTopology::kRing;  // the default grid of 6: 3.35 m tether
+  s.tethers.topology = formation::TetherTopology::kRing;  // the default grid of 6: 3.35 m tether
   const TetherLoadModel ring(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(ring.anchorLoads(4, 0b0001).size(), 3u);
   try {
@@ -191,7 +191,7 @@ TEST(TetherLoadModel, FormationsWithoutAValidNetworkAreInputErrors) {
     EXPECT_THAT(e.what(), HasSubstr("no tether network of 6 robots"));
     EXPECT_THAT(e.what(), HasSubstr("beyond max_length_m"));
   }
-  s.tethers.topology = dynamics::TetherTopology::kEdges;
+  s.tethers.topology = formation::TetherTopology::kEdges;
   s.tethers.edges = {{0, 1}, {0, 2}, {0, 3}, {0, 4}};
   const TetherLoadModel edges(TetherLoadModel::Kind::kStatic, s);
   EXPECT_EQ(edges.anchorLoads(4, 0b0001).size(), 3u);

@@ -12,7 +12,7 @@
 #include "cliffhop/analysis/montecarlo.hpp"
 #include "cliffhop/core/constants.hpp"
 #include "cliffhop/core/error.hpp"
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 
 namespace cliffhop::analysis {
 namespace {
@@ -101,7 +101,7 @@ TEST(TradeStudyEquations, LensAreaAgreesWithQuadratureAndItsLimits) {
 
 TEST(TradeStudyEquations, LadderCountsTheNeighboursOfTheDefaultGrid) {
   for (int robots = 2; robots <= 8; ++robots) {
-    const auto p = dynamics::FormationParams::defaultPositions(robots);
+    const auto p = formation::FormationParams::defaultPositions(robots);
     int neighbours = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::size_t j = i + 1; j < p.size(); ++j) neighbours += (p[i] - p[j]).norm() < 1.6;
@@ -120,7 +120,7 @@ TEST(TradeStudyEquations, CoverageIsTheUnionOfTheGridsDiscsWhereOnlyNeighboursOv
   // three discs and eq. 13 with the ladder's M is exact.
   for (int robots = 2; robots <= 8; ++robots) {
     const double a = areaCoverage(robots, 1.0, 1.5, overlapCount(OverlapModel::kLadder, robots, 0));
-    EXPECT_NEAR(a, unionArea(dynamics::FormationParams::defaultPositions(robots), 1.0), 1e-5)
+    EXPECT_NEAR(a, unionArea(formation::FormationParams::defaultPositions(robots), 1.0), 1e-5)
         << robots;
   }
   EXPECT_NEAR(areaCoverage(5, 0.7, 1.5, 3), 5 * kPi * 0.49, 1e-12);  // D >= 2r: no overlap
@@ -537,8 +537,8 @@ TEST(TradeStudyMeasured, TheBudgetClimbIsTheBudgetPerRound) {
   const auto climbs = measureClimbs(s, o, robots, 2);
   ASSERT_EQ(climbs.size(), 3u);
   // The closed-form hop of a 3 kg robot: every hop of the paper's accounting costs the same.
-  const auto hop = dynamics::burnCoastForRise(3.0, s.robot.thruster.thrust_max,
-                                              s.robot.thruster.isp, s.body.surface_gravity, 1.27);
+  const auto hop = hop::burnCoastForRise(3.0, s.robot.thruster.thrust_max, s.robot.thruster.isp,
+                                         s.body.surface_gravity, 1.27);
   ASSERT_TRUE(hop);
   for (const auto& c : climbs) {
     ASSERT_EQ(c.feasible, c.robots > 2) << c.reason;
@@ -555,8 +555,8 @@ TEST(TradeStudyMeasured, ThePlannedClimbAgreesWithTheClosedFormAndTheTethersScal
   o.plan_rounds = 1;
   const std::vector<int> robots = {2, 3, 8};
   const auto climbs = measureClimbs(s, o, robots, 1);
-  const auto hop = dynamics::burnCoastForRise(3.0, s.robot.thruster.thrust_max,
-                                              s.robot.thruster.isp, s.body.surface_gravity, 1.27);
+  const auto hop = hop::burnCoastForRise(3.0, s.robot.thruster.thrust_max, s.robot.thruster.isp,
+                                         s.body.surface_gravity, 1.27);
   for (const auto& c : climbs) {
     ASSERT_TRUE(c.feasible) << c.robots << ": " << c.reason;
     // Ipopt's hops agree with the closed form within 0.01 %; one round is N hops.

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cliffhop/dynamics/burn_coast.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
 #include "gait_scenario.hpp"
 
 namespace cliffhop::planner {
@@ -15,7 +15,7 @@ using test::gaitScenario;
 
 FlatWallSites wall(double height, double shear = 40.0) {
   return FlatWallSites(-0.5, 2.0, -0.2, height, 0.01,
-                       dynamics::GripCapacity::isotropic(shear, 0.1));
+                       formation::GripCapacity::isotropic(shear, 0.1));
 }
 
 TEST(FixedGait, ThePapersGaitUpAFlatWall) {
@@ -29,7 +29,7 @@ TEST(FixedGait, ThePapersGaitUpAFlatWall) {
   // One hop at a time, 1.5 s each.
   EXPECT_NEAR(r.plan.totals.time, 16 * 1.5, 16 * 0.01);
   // The first hop is the paper's 5 g; later ones are lighter.
-  const auto ref = dynamics::burnCoastForRise(3.0, 15.99, 340.2, 3.71, 1.27);
+  const auto ref = hop::burnCoastForRise(3.0, 15.99, 340.2, 3.71, 1.27);
   EXPECT_NEAR(r.plan.hops.front().propellant / ref->propellant, 1.0, 0.001);
   EXPECT_LT(r.plan.hops.back().propellant, r.plan.hops.front().propellant);
   for (std::size_t k = 1; k < r.plan.hops.size(); ++k) {

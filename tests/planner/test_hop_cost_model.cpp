@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cliffhop/dynamics/burn_coast.hpp"
-#include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/hop/burn_coast.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -17,7 +17,7 @@ HopCostModel marsModel() {
   grid.across_step = 0.5;
   grid.mass_levels = 4;
   return HopCostModel(dynamics::RobotParams{}, dynamics::GravityField::uniform(3.71),
-                      dynamics::HopLimits{}, grid);
+                      hop::HopLimits{}, grid);
 }
 
 TEST(HopCostModel, GridPointsAreTheOptimisedHops) {
@@ -26,19 +26,19 @@ TEST(HopCostModel, GridPointsAreTheOptimisedHops) {
   // Straight up at full mass: the closed form.
   const auto c = m.cost(1.5, 0.0, 3.0);
   ASSERT_TRUE(c);
-  const auto ref = dynamics::burnCoastForRise(3.0, 15.99, 340.2, 3.71, 1.5);
+  const auto ref = hop::burnCoastForRise(3.0, 15.99, 340.2, 3.71, 1.5);
   EXPECT_NEAR(c->propellant / ref->propellant, 1.0, 1e-4);
   EXPECT_NEAR(c->flight_time / ref->flight_time, 1.0, 1e-3);
 }
 
 TEST(HopCostModel, InterpolationIsCloseToTheOptimum) {
   const HopCostModel m = marsModel();
-  dynamics::HopRequest req;
+  hop::HopRequest req;
   req.start_W = Eigen::Vector3d(0, 0.15, 0);
   req.target_W = Eigen::Vector3d(0.3, 0.15, 1.27);
   req.mass = 2.6;
-  const auto exact = dynamics::optimizeHop(req);
-  ASSERT_EQ(exact.status, dynamics::HopStatus::kOptimal);
+  const auto exact = hop::optimizeHop(req);
+  ASSERT_EQ(exact.status, hop::HopStatus::kOptimal);
   const auto c = m.cost(1.27, 0.3, 2.6);
   ASSERT_TRUE(c);
   // Bilinear in a cell of 0.5 m and linear across four mass levels: within a few per cent

@@ -38,7 +38,7 @@ const HopCostModel& marsTable() {
     g.across_step = 0.25;
     g.mass_levels = 2;
     return HopCostModel(dynamics::RobotParams{}, dynamics::GravityField::uniform(3.71),
-                        dynamics::HopLimits{}, g);
+                        hop::HopLimits{}, g);
   }();
   return m;
 }
@@ -47,7 +47,7 @@ const HopCostModel& marsTable() {
 class SlabWall final : public SiteSource {
  public:
   SlabWall(double slab_z0, double slab_z1, double gap_x0, double gap_x1)
-      : wall_(-0.5, 6.0, -0.2, 12.0, 0.1, dynamics::GripCapacity::isotropic(45.0, 0.1)) {
+      : wall_(-0.5, 6.0, -0.2, 12.0, 0.1, formation::GripCapacity::isotropic(45.0, 0.1)) {
     for (std::size_t i = 0; i < wall_.size(); ++i) {
       PlannerSite s = wall_.site(i);
       const Eigen::Vector3d& p = s.position;
@@ -72,7 +72,7 @@ class SlabWall final : public SiteSource {
 
 struct Climb {
   Scenario scenario = defaultScenario();
-  FlatWallSites sites{-0.5, 2.5, -0.2, 8.0, 0.1, dynamics::GripCapacity::isotropic(45.0, 0.1)};
+  FlatWallSites sites{-0.5, 2.5, -0.2, 8.0, 0.1, formation::GripCapacity::isotropic(45.0, 0.1)};
   std::shared_ptr<const ClimbProblem> problem;
   explicit Climb(double goal, SearchObjective objective = {}) {
     std::string why;

@@ -24,7 +24,7 @@ struct WallStance {
   FlatWallSites sites;
   std::vector<std::uint32_t> stance;
   explicit WallStance(double shear)
-      : sites(-1.0, 3.0, -1.0, 4.0, 0.25, dynamics::GripCapacity::isotropic(shear, 0.1)) {
+      : sites(-1.0, 3.0, -1.0, 4.0, 0.25, formation::GripCapacity::isotropic(shear, 0.1)) {
     for (const auto& p : scenario.formation.positions) {
       stance.push_back(*sites.nearestUsable(Eigen::Vector3d(p.x(), 0.0, p.z()), 0.01));
     }
@@ -85,7 +85,7 @@ TEST(StanceChecker, RobotsFartherApartThanTheirTetherIsTetherOverStretched) {
   // A chain ties robot 1 to robot 2 below it: 4 m apart, beyond the 2.5 m stop. Not an error
   // of the input, a stance that is not one.
   WallStance s(30.0);
-  s.scenario.tethers.topology = dynamics::TetherTopology::kChain;
+  s.scenario.tethers.topology = formation::TetherTopology::kChain;
   s.stance[0] = *s.sites.nearestUsable(Eigen::Vector3d(1.5, 0, 4.0), 0.01);
   StanceVerdict v;
   ASSERT_NO_THROW(v = StanceChecker(s.scenario, s.sites).check(s.stance, 3.0, 0));
@@ -132,8 +132,8 @@ TEST(StanceChecker, ASnatchTheAnchorsCannotHoldIsACatchFailure) {
   const Scenario scenario = defaultScenario();
   const FlatWallSites sites(
       -1.0, 3.0, -1.0, 4.0, 0.25,
-      dynamics::GripCapacity::isotropic(30.0 * scenario.microspines.capacity_mean,
-                                        scenario.microspines.pull_off_fraction));
+      formation::GripCapacity::isotropic(30.0 * scenario.microspines.capacity_mean,
+                                         scenario.microspines.pull_off_fraction));
   std::vector<std::uint32_t> stance;
   for (const auto& p : scenario.formation.positions) {
     stance.push_back(*sites.nearestUsable(Eigen::Vector3d(p.x(), 0.0, p.z()), 0.01));

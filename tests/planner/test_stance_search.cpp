@@ -18,14 +18,14 @@ const HopCostModel& marsTable() {
     g.across_step = 0.25;
     g.mass_levels = 2;
     return HopCostModel(dynamics::RobotParams{}, dynamics::GravityField::uniform(3.71),
-                        dynamics::HopLimits{}, g);
+                        hop::HopLimits{}, g);
   }();
   return m;
 }
 
 struct Wall {
   Scenario scenario = defaultScenario();
-  FlatWallSites sites{-0.5, 2.0, -0.2, 12.0, 0.05, dynamics::GripCapacity::isotropic(45.0, 0.1)};
+  FlatWallSites sites{-0.5, 2.0, -0.2, 12.0, 0.05, formation::GripCapacity::isotropic(45.0, 0.1)};
   std::vector<std::uint32_t> start;
   Wall() {
     std::string why;

@@ -59,7 +59,7 @@ TEST(TerrainSites, ARobotRestsWhereItsSphereClearsTheRock) {
 TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
   const Scenario s = defaultScenario();
   const TerrainSites sites(smallCliff(), s.robot.mass, s.robot.radius(), s.body.surface_gravity);
-  dynamics::HopLimits limits;
+  hop::HopLimits limits;
   limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
   const HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
   std::string why;
@@ -90,7 +90,7 @@ TEST(TerrainSites, TheStaticsGripOfARatingIsTerrainsHolds) {
   rating.shear_capacity = 30.0;
   rating.pull_off_capacity = 3.0;
   rating.friction = 0.15;
-  const dynamics::GripCapacity g{rating.shear_capacity, rating.pull_off_capacity, rating.friction};
+  const formation::GripCapacity g{rating.shear_capacity, rating.pull_off_capacity, rating.friction};
   EXPECT_EQ(g.cone, 0.15);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-40.0, 40.0);
@@ -101,7 +101,7 @@ TEST(TerrainSites, TheStaticsGripOfARatingIsTerrainsHolds) {
     if (g.holds(f) == terrain::holds(rating, f)) ++agree;
   }
   EXPECT_EQ(agree, 20000);
-  EXPECT_EQ(g.utilisation({5, 0, -10}), dynamics::GripCapacity::kInf);  // outside the hooks' cone
+  EXPECT_EQ(g.utilisation({5, 0, -10}), formation::GripCapacity::kInf);  // outside the hooks' cone
 }
 
 }  // namespace

@@ -25,8 +25,8 @@ const planner::Plan& shortPlan() {
     const double spines = 30.0;
     const planner::FlatWallSites sites(
         -0.5, 2.0, -0.2, 6.0, 0.01,
-        dynamics::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
-                                          s.microspines.pull_off_fraction));
+        formation::GripCapacity::isotropic(spines * s.microspines.capacity_mean,
+                                           s.microspines.pull_off_fraction));
     planner::PlanResult r = planner::planFixedGait(s, sites, 2.5);
     EXPECT_TRUE(r.solved()) << r.reason;
     r.plan.wall_spines = spines;
@@ -302,8 +302,8 @@ TEST(ClimbSimulation, EachAnchorHoldsWhatItsSiteHolds) {
   const planner::Scenario s = gaitScenario();
   const planner::FlatWallSites weak(
       -0.5, 2.0, -0.2, 6.0, 0.01,
-      dynamics::GripCapacity::isotropic(10.0 * s.microspines.capacity_mean,
-                                        s.microspines.pull_off_fraction));
+      formation::GripCapacity::isotropic(10.0 * s.microspines.capacity_mean,
+                                         s.microspines.pull_off_fraction));
   SimulationOptions o;
   o.fail_grips = {{1, 1}};
   const SimulationResult strong = simulateClimb(plan, o);

@@ -6,13 +6,13 @@ namespace cliffhop::planner::ompl_climb {
 
 namespace ob = ompl::base;
 
-dynamics::RobotMask movedRobots(std::span<const std::uint32_t> a, std::span<const std::uint32_t> b,
-                                int& count) {
-  dynamics::RobotMask mask = 0;
+formation::RobotMask movedRobots(std::span<const std::uint32_t> a, std::span<const std::uint32_t> b,
+                                 int& count) {
+  formation::RobotMask mask = 0;
   count = 0;
   for (std::size_t r = 0; r < a.size(); ++r) {
     if (a[r] != b[r]) {
-      mask |= dynamics::robotBit(static_cast<int>(r));
+      mask |= formation::robotBit(static_cast<int>(r));
       ++count;
     }
   }
@@ -41,7 +41,7 @@ bool HopMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
   const auto a = space_->stance(s1);
   const auto b = space_->stance(s2);
   int moved = 0;
-  const dynamics::RobotMask mask = movedRobots(a, b, moved);
+  const formation::RobotMask mask = movedRobots(a, b, moved);
   if (moved == 0) return true;  // standing still
   if (moved > p.rules().hop_at_once) {
     p.reject("more robots hop at once than allowed");

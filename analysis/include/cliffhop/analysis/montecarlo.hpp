@@ -3,7 +3,7 @@
 /// The probability that a formation falls when some of its robots fail to grip (paper Sec. IV,
 /// Figs. 12–13), estimated by Monte Carlo over the spine capacities.
 ///
-/// A trial: N robots, k of them (a failing set F, a dynamics::RobotMask) not gripping; each of
+/// A trial: N robots, k of them (a failing set F, a formation::RobotMask) not gripping; each of
 /// the N - k anchored robots engages S spines whose capacities are drawn independently. The
 /// loads the anchors must hold depend only on the formation and on F, not on the draws, so a
 /// \ref LoadModel computes them once per failing set and each trial only draws capacities:
@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "cliffhop/core/progress.hpp"
-#include "cliffhop/dynamics/tether_network.hpp"
+#include "cliffhop/formation/tether_network.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::analysis {
@@ -64,7 +64,7 @@ class LoadModel {
   /// one per anchored robot, in increasing robot index. +infinity means the formation cannot
   /// be held at all by those anchors.
   [[nodiscard]] virtual std::vector<double> anchorLoads(int robots,
-                                                        dynamics::RobotMask failing) const = 0;
+                                                        formation::RobotMask failing) const = 0;
 };
 
 /// The paper's model: the N - k anchors together hold the weight N m g of the whole formation,
@@ -76,7 +76,7 @@ class SharedLoadModel final : public LoadModel {
   [[nodiscard]] std::string name() const override { return "shared"; }
   [[nodiscard]] bool pooled() const override { return true; }
   [[nodiscard]] std::vector<double> anchorLoads(int robots,
-                                                dynamics::RobotMask failing) const override;
+                                                formation::RobotMask failing) const override;
   /// The weight of one robot, m g [N].
   [[nodiscard]] double robotWeight() const noexcept { return mass_ * gravity_; }
 
@@ -87,7 +87,7 @@ class SharedLoadModel final : public LoadModel {
 
 /// A load model from a function, for models computed elsewhere and for tests.
 using AnchorLoadFunction =
-    std::function<std::vector<double>(int robots, dynamics::RobotMask failing)>;
+    std::function<std::vector<double>(int robots, formation::RobotMask failing)>;
 
 /// \ref LoadModel over an \ref AnchorLoadFunction.
 class FunctionLoadModel final : public LoadModel {
@@ -97,7 +97,7 @@ class FunctionLoadModel final : public LoadModel {
   [[nodiscard]] std::string name() const override { return name_; }
   [[nodiscard]] bool pooled() const override { return pooled_; }
   [[nodiscard]] std::vector<double> anchorLoads(int robots,
-                                                dynamics::RobotMask failing) const override {
+                                                formation::RobotMask failing) const override {
     return loads_(robots, failing);
   }
 
@@ -222,7 +222,7 @@ struct WilsonInterval {
 [[nodiscard]] std::vector<CriticalSpines> criticalSpines(std::span<const FailureRow> rows);
 
 /// The failing sets of k among N robots, in increasing bit-mask order (C(N, k) of them).
-[[nodiscard]] std::vector<dynamics::RobotMask> failingSets(int robots, int failing);
+[[nodiscard]] std::vector<formation::RobotMask> failingSets(int robots, int failing);
 
 /// Estimate every row of \p options under \p model. Throws InputError for bad options, and
 /// std::invalid_argument when \p model returns a load vector of the wrong size or a NaN.

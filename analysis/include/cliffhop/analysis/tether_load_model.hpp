@@ -34,9 +34,9 @@
 #include <vector>
 
 #include "cliffhop/analysis/montecarlo.hpp"
-#include "cliffhop/dynamics/tether_catch.hpp"
-#include "cliffhop/dynamics/tether_network.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/formation/tether_catch.hpp"
+#include "cliffhop/formation/tether_network.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::analysis {
@@ -57,10 +57,10 @@ enum class GripDirections {
 /// Options of the tether load models.
 struct TetherLoadOptions {
   GripDirections grip{GripDirections::kIsotropic};
-  dynamics::StaticsOptions statics{};
+  formation::StaticsOptions statics{};
   /// Options of the catch (dynamic model); its unit_grip is set from the scenario and \ref grip.
   /// The integrator's default tolerance (1e-9) leaves a peak error of order 1e-6 of the load.
-  dynamics::CatchOptions catch_options{.integrator = {.rel_tol = 1e-9, .abs_tol = 1e-11}};
+  formation::CatchOptions catch_options{.integrator = {.rel_tol = 1e-9, .abs_tol = 1e-11}};
 };
 
 /// The `tethered` (statics) or `dynamic` (catch) load model.
@@ -79,23 +79,23 @@ class TetherLoadModel final : public LoadModel {
   /// Equivalent shear loads [N] of the anchors (robots not in \p failing, increasing index).
   /// Throws InputError (key "robots") when the scenario has no valid network of \p robots.
   [[nodiscard]] std::vector<double> anchorLoads(int robots,
-                                                dynamics::RobotMask failing) const override;
+                                                formation::RobotMask failing) const override;
 
   /// The grip of unit shear capacity whose utilisation is the equivalent shear load.
-  [[nodiscard]] const dynamics::GripCapacity& unitGrip() const noexcept { return unit_grip_; }
+  [[nodiscard]] const formation::GripCapacity& unitGrip() const noexcept { return unit_grip_; }
   /// The network of a formation of \p robots (throws as \ref anchorLoads).
-  [[nodiscard]] const dynamics::TetherNetwork& network(int robots) const;
+  [[nodiscard]] const formation::TetherNetwork& network(int robots) const;
 
  private:
   struct Formation {
-    std::optional<dynamics::TetherNetwork> network;
+    std::optional<formation::TetherNetwork> network;
     std::string error;  // why there is none
   };
 
   Kind kind_;
   double mass_;
   double gravity_;
-  dynamics::GripCapacity unit_grip_;
+  formation::GripCapacity unit_grip_;
   TetherLoadOptions options_;
   std::vector<Formation> formations_;  // index N, 0..8
 };

@@ -148,7 +148,7 @@ class ClimbProblem {
   /// May the robots of \p hopping leave \p stance (contingency: they fail and hang)? Counts
   /// refusals; the last answer is cached.
   [[nodiscard]] StanceVerdict leave(std::span<const std::uint32_t> stance,
-                                    dynamics::RobotMask hopping) const;
+                                    formation::RobotMask hopping) const;
 
   /// Refusals so far, by reason.
   [[nodiscard]] const RejectionLog& rejections() const { return rejected_; }
@@ -198,7 +198,7 @@ class ClimbProblem {
   // Book-keeping of refusals and the last contingency verdict.
   mutable RejectionLog rejected_;
   mutable std::vector<std::uint32_t> leave_stance_;
-  mutable dynamics::RobotMask leave_mask_{0};
+  mutable formation::RobotMask leave_mask_{0};
   mutable StanceVerdict leave_verdict_{};
   mutable bool leave_cached_{false};
   // Landing sites by take-off site, for one progress weight.

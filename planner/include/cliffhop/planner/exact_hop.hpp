@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "cliffhop/dynamics/hop_optimizer.hpp"
+#include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/scenario.hpp"
 #include "cliffhop/planner/site_source.hpp"
@@ -27,15 +27,14 @@ constexpr int kExactHopIpoptIterations = 60;
 /// that enters restoration is mostly one no full-thrust burn makes, which the throttled
 /// fallback (HopOptimizerOptions::throttle_fallback) then solves: the restoration limit takes
 /// 14 % off the iterations of those failures (measured over the default cliff's climb).
-[[nodiscard]] dynamics::HopOptimizerOptions exactHopOptions();
+[[nodiscard]] hop::HopOptimizerOptions exactHopOptions();
 
 /// The hop of \p scenario's robot from \p start_W to \p target_W (robot centres, frame W [m])
 /// at take-off mass \p mass [kg] (0: the robot's), under the body's gravity and landing no
 /// faster than its spines take: the one place a hop request is made from a scenario. The
 /// terrain's clearance is the caller's (none: the plane y = 0).
-[[nodiscard]] dynamics::HopRequest scenarioHop(const Scenario& scenario,
-                                               const Eigen::Vector3d& start_W,
-                                               const Eigen::Vector3d& target_W, double mass = 0.0);
+[[nodiscard]] hop::HopRequest scenarioHop(const Scenario& scenario, const Eigen::Vector3d& start_W,
+                                          const Eigen::Vector3d& target_W, double mass = 0.0);
 
 /// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
 /// [kg], starting at \p start_time [s]. Nothing, with \p why set, when the hop cannot be made

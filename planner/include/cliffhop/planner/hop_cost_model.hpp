@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "cliffhop/dynamics/gravity.hpp"
-#include "cliffhop/dynamics/hop_request.hpp"
 #include "cliffhop/dynamics/robot_params.hpp"
+#include "cliffhop/hop/hop_request.hpp"
 
 namespace cliffhop::planner {
 
@@ -38,7 +38,7 @@ class HopCostModel {
   /// Build the table for \p robot in \p gravity under \p limits (every entry one optimised hop
   /// on a flat vertical wall).
   HopCostModel(const dynamics::RobotParams& robot, const dynamics::GravityField& gravity,
-               const dynamics::HopLimits& limits, const HopTableGrid& grid = {});
+               const hop::HopLimits& limits, const HopTableGrid& grid = {});
 
   /// Cost of a hop of \p rise [m] and \p across [m] (distance along the wall, >= 0) at take-off
   /// mass \p mass [kg]; nothing when outside the table or when a corner of its cell is not a

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "cliffhop/dynamics/body.hpp"
-#include "cliffhop/dynamics/formation_params.hpp"
 #include "cliffhop/dynamics/robot_params.hpp"
-#include "cliffhop/dynamics/tether_params.hpp"
+#include "cliffhop/formation/formation_params.hpp"
+#include "cliffhop/formation/tether_params.hpp"
 #include "cliffhop/planner/plan_request.hpp"
 #include "cliffhop/terrain/microspine_params.hpp"
 
@@ -24,8 +24,8 @@ struct Scenario {
   dynamics::Body body{};                    ///< where the climb happens
   dynamics::RobotParams robot{};            ///< every robot (they are identical)
   terrain::MicrospineParams microspines{};  ///< each robot's spine skin
-  dynamics::TetherParams tethers{};         ///< the tether network
-  dynamics::FormationParams formation{};    ///< how many robots and where they start
+  formation::TetherParams tethers{};        ///< the tether network
+  formation::FormationParams formation{};   ///< how many robots and where they start
   PlanRequest plan{};                       ///< what `cliffhop plan` plans, and how
 
   template <class S, class V>

@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "cliffhop/dynamics/hop_request.hpp"
-#include "cliffhop/dynamics/tether_statics.hpp"
+#include "cliffhop/formation/tether_statics.hpp"
+#include "cliffhop/hop/hop_request.hpp"
 #include "cliffhop/planner/scenario.hpp"
 
 namespace cliffhop::planner {
@@ -21,7 +21,7 @@ namespace cliffhop::planner {
 struct PlannerSite {
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< point on the surface, frame W [m]
   Eigen::Vector3d normal{Eigen::Vector3d::UnitY()};   ///< outward unit normal [-]
-  dynamics::GripCapacity grip{};                      ///< what a grip there holds
+  formation::GripCapacity grip{};                     ///< what a grip there holds
   /// Probability that a robot landing here grips (its holding force exceeds its weight) [-].
   double p_grip{1.0};
   bool usable{true};  ///< false: never land here
@@ -61,7 +61,7 @@ class FlatWallSites final : public SiteSource {
   /// Sites at x in [x_min, x_max], z in [z_min, z_max] every \p spacing [m], each holding
   /// \p grip, gripped with probability \p p_grip.
   FlatWallSites(double x_min, double x_max, double z_min, double z_max, double spacing,
-                const dynamics::GripCapacity& grip, double p_grip = 1.0);
+                const formation::GripCapacity& grip, double p_grip = 1.0);
 
   [[nodiscard]] std::size_t size() const override { return sites_.size(); }
   [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }

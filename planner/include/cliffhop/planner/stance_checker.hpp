@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "cliffhop/dynamics/tether_network.hpp"
+#include "cliffhop/formation/tether_network.hpp"
 #include "cliffhop/planner/scenario.hpp"
 #include "cliffhop/planner/site_source.hpp"
 
@@ -83,7 +83,7 @@ class StanceChecker {
   /// Check the stance with robot r gripping site \p stance[r], robots of mass \p mass [kg], the
   /// robots in \p hopping about to leave (the contingency is their failing to grip).
   [[nodiscard]] StanceVerdict check(std::span<const std::uint32_t> stance, double mass,
-                                    dynamics::RobotMask hopping) const;
+                                    formation::RobotMask hopping) const;
 
   /// Robot centres of a stance [m].
   [[nodiscard]] std::vector<Eigen::Vector3d> centres(std::span<const std::uint32_t> stance) const;

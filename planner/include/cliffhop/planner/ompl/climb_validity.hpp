@@ -40,7 +40,7 @@ class HopMotionValidator final : public ompl::base::MotionValidator {
 };
 
 /// The robots that differ between two stances, as a mask; \p count gets how many.
-[[nodiscard]] dynamics::RobotMask movedRobots(std::span<const std::uint32_t> a,
-                                              std::span<const std::uint32_t> b, int& count);
+[[nodiscard]] formation::RobotMask movedRobots(std::span<const std::uint32_t> a,
+                                               std::span<const std::uint32_t> b, int& count);
 
 }  // namespace cliffhop::planner::ompl_climb
