@@ -22,6 +22,7 @@
 
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/ompl/climb_setup.hpp"
 #include "cliffhop/planner/terrain_sites.hpp"
 #include "cliffhop/terrain/cliff.hpp"
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
               "hops", "height", "cost");
   for (const Climb& c : climbs) {
     std::string why;
-    const auto start = planner::startStance(s, *c.sites, 0.35, why);
+    const auto start = planner::layoutStance(s, *c.sites, 0.35, why);
     if (start.empty()) {
       std::cerr << c.name << ": " << why << "\n";
       return 1;

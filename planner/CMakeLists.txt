@@ -8,7 +8,7 @@ cliffhop_add_module(NAME planner
     src/hop_cost_model.cpp
     src/plan.cpp src/plan_request.cpp
     src/site_source.cpp
-    src/stance_checker.cpp
+    src/stance_checker.cpp src/start_stance.cpp
     src/fixed_gait.cpp src/exact_hop.cpp
     src/stance_search.cpp
     src/climb_problem.cpp

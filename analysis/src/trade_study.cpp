@@ -21,6 +21,7 @@
 #include "cliffhop/formation/tether_statics.hpp"
 #include "cliffhop/planner/field_io.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
 
@@ -704,7 +705,7 @@ bool gaitStancesHold(const planner::Scenario& sn, int wall_spines, int hop_at_on
   }
   const planner::FlatWallSites sites = wallFor(sn, wall_spines, hop_rise);
   const planner::FixedGaitOptions defaults;
-  std::vector<std::uint32_t> stance = planner::startStance(sn, sites, defaults.site_radius, why);
+  std::vector<std::uint32_t> stance = planner::layoutStance(sn, sites, defaults.site_radius, why);
   if (stance.empty()) return false;
   const planner::StanceChecker checker(sn, sites, defaults.stance);
   const planner::StanceVerdict first = checker.check(stance, sn.robot.mass, 0);

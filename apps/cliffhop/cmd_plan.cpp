@@ -43,6 +43,7 @@ struct PlanOptions {
   std::string out;
   std::string terrain;
   double site_radius{kRequest.site_radius_m};
+  double start_search_radius{kRequest.start_search_radius_m};
   std::vector<double> weights;
   double time_limit{kRequest.time_limit_s};
   double horizon{kRequest.horizon_m};
@@ -79,6 +80,7 @@ planner::PlanRequest requestFrom(const PlanOptions& o, const CLI::App& sub,
   if (given("--hop-at-once")) req.hop_at_once = o.hop_at_once;
   if (given("--hop-rise")) req.hop_rise_m = o.hop_rise;
   if (given("--site-radius")) req.site_radius_m = o.site_radius;
+  if (given("--start-search-radius")) req.start_search_radius_m = o.start_search_radius;
   if (given("--time-limit")) req.time_limit_s = o.time_limit;
   if (given("--horizon")) req.horizon_m = o.horizon;
   if (given("--heuristic-weight")) req.heuristic_weight = o.heuristic_weight;
@@ -93,6 +95,7 @@ InputError asFlag(const InputError& e, const CLI::App& sub) {
       {"plan.hop_at_once", "--hop-at-once"},
       {"plan.hop_rise_m", "--hop-rise"},
       {"plan.site_radius_m", "--site-radius"},
+      {"plan.start_search_radius_m", "--start-search-radius"},
       {"plan.time_limit_s", "--time-limit"},
       {"plan.horizon_m", "--horizon"},
       {"plan.heuristic_weight", "--heuristic-weight"},
@@ -140,6 +143,18 @@ void printJsonSummary(const planner::PlanResult& r, const nlohmann::ordered_json
   j["succeeded"] = r.solved();
   j["status"] = choiceName(planner::kPlanStatusNames, r.status);
   if (!r.solved()) j["reason"] = r.reason;
+  if (r.no_route) {
+    const planner::NoRoute& nr = *r.no_route;
+    nlohmann::ordered_json band = nullptr;
+    if (nr.blocked_z_m) {
+      band = nlohmann::ordered_json::array();
+      band.push_back((*nr.blocked_z_m)[0]);
+      band.push_back((*nr.blocked_z_m)[1]);
+    }
+    j["no_route"] = {{"highest_m", nr.highest_m}, {"reason", nr.reason}, {"blocked_z_m", band}};
+  } else {
+    j["no_route"] = nullptr;
+  }
   j["planner"] = r.plan.planner;
   j["wall_time_s"] = seconds;
   j["repairs"] = r.repairs;
@@ -165,11 +180,24 @@ void printSummary(const planner::PlanResult& r, const std::string& cliff, double
     std::cout << "  not solved (" << choiceName(planner::kPlanStatusNames, r.status)
               << "): " << r.reason << "\n";
   }
+  if (r.no_route) {
+    const planner::NoRoute& nr = *r.no_route;
+    std::cout << "  no route: the formation grips at most " << formatNumber(nr.highest_m, 4)
+              << " m above its start";
+    if (nr.blocked_z_m) {
+      std::cout << ", blocked from z = " << formatNumber((*nr.blocked_z_m)[0], 4) << " to "
+                << formatNumber((*nr.blocked_z_m)[1], 4) << " m";
+    }
+    std::cout << ": " << nr.reason << "\n";
+  }
   const auto& t = plan.totals;
   std::cout << "  hops " << plan.hops.size() << ", climbed " << formatNumber(t.height_climbed, 5)
-            << " m in " << formatNumber(t.time, 5) << " s, worst contingency margin "
-            << formatNumber(t.worst_contingency_margin, 3) << " (planned in "
-            << formatNumber(seconds, 3) << " s";
+            << " m in " << formatNumber(t.time, 5) << " s";
+  // A plan without hops has no contingency to state.
+  if (!plan.hops.empty()) {
+    std::cout << ", worst contingency margin " << formatNumber(t.worst_contingency_margin, 3);
+  }
+  std::cout << " (planned in " << formatNumber(seconds, 3) << " s";
   if (r.repairs > 0) {
     std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
   }
@@ -211,8 +239,9 @@ Runner addPlanCommand(CLI::App& app) {
                   "height every robot must reach above the start [m]")
       ->capture_default_str();
   sub->add_option("--planner", o->planner,
-                  "auto (fixed-gait on the flat wall, stance-search on a --terrain), "
-                  "fixed-gait (the paper's gait: each robot in turn hops --hop-rise straight up), "
+                  "auto (the best planner, on the flat wall and a --terrain alike: "
+                  "stance-search), fixed-gait (the paper's gait, the baseline: each robot in turn "
+                  "hops --hop-rise straight up), "
                   "stance-search (ours: weighted A* over grip-site stances in segments of "
                   "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
                   "control planners on the same problem, a hop being a control: rrt, kpiece, "
@@ -224,6 +253,11 @@ Runner addPlanCommand(CLI::App& app) {
                   "beside it); default: the paper's flat wall");
   sub->add_option("--site-radius", o->site_radius,
                   "how far from its ideal point (and from its start) a robot may grip [m]")
+      ->capture_default_str();
+  sub->add_option("--start-search-radius", o->start_search_radius,
+                  "how far the planner may move the formation from its scenario positions to "
+                  "find a valid start stance [m]; 0: anywhere along the foot of the cliff (the "
+                  "fixed gait starts where the formation is put)")
       ->capture_default_str();
   sub->add_option("--objective", o->objective,
                   "what the search minimises (an OMPL optimization objective): propellant [kg], "

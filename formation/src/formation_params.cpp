@@ -1,14 +1,73 @@
 #include "cliffhop/formation/formation_params.hpp"
 
+#include <algorithm>
+#include <array>
+#include <numeric>
 #include <string>
 
+#include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 
 namespace cliffhop::formation {
+namespace {
+
+constexpr double kSpacing = 1.5;  // the paper's square of side 1.5 m
+
+// The longest span of a tether, in grid spacings, when robot r stands on place[r] of \p grid:
+// the distance between two tied robots, or the radius of the smallest ball round the robots tied
+// to the hub (the hub at its centre reaches them all).
+double longestSpan(const std::vector<Eigen::Vector3d>& grid, const std::vector<int>& place,
+                   const std::vector<std::array<int, 2>>& edges) {
+  double longest = 0.0;
+  std::vector<Eigen::Vector3d> hub;
+  for (const std::array<int, 2>& e : edges) {
+    if (e[0] == 0 || e[1] == 0) {
+      hub.push_back(
+          grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[0] + e[1] - 1)])]);
+      continue;
+    }
+    const Eigen::Vector3d& a =
+        grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[0] - 1)])];
+    const Eigen::Vector3d& b =
+        grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[1] - 1)])];
+    longest = std::max(longest, (a - b).norm());
+  }
+  if (!hub.empty()) longest = std::max(longest, enclosingBall(hub).radius);
+  return longest;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> FormationParams::layoutFor(int robots, const TetherParams& tethers,
+                                                        double diameter) {
+  std::vector<Eigen::Vector3d> grid = defaultPositions(robots);
+  for (Eigen::Vector3d& p : grid) p /= kSpacing;  // in spacings
+  const std::vector<std::array<int, 2>> edges = resolveTetherEdges(tethers, robots);
+  std::vector<int> place(static_cast<std::size_t>(robots));
+  std::iota(place.begin(), place.end(), 0);
+  std::vector<int> best = place;
+  double shortest = longestSpan(grid, place, edges);
+  // At most 8! = 40320 numberings, each a few distances: microseconds to milliseconds.
+  while (std::next_permutation(place.begin(), place.end())) {
+    const double span = longestSpan(grid, place, edges);
+    if (span < shortest - 1e-9) {
+      shortest = span;
+      best = place;
+    }
+  }
+  double spacing = kSpacing;
+  if (shortest > 0.0) spacing = std::min(spacing, 0.9 * tethers.rest_length / shortest);
+  spacing = std::max(spacing, 2.0 * diameter);
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(robots));
+  for (int r = 0; r < robots; ++r) {
+    out[static_cast<std::size_t>(r)] =
+        spacing * grid[static_cast<std::size_t>(best[static_cast<std::size_t>(r)])];
+  }
+  return out;
+}
 
 std::vector<Eigen::Vector3d> FormationParams::defaultPositions(int robots) {
-  constexpr double kSpacing = 1.5;  // the paper's square of side 1.5 m
   std::vector<Eigen::Vector3d> out;
   const int columns = (robots + 1) / 2;
   for (int k = 0; k < robots; ++k) {
@@ -19,8 +78,8 @@ std::vector<Eigen::Vector3d> FormationParams::defaultPositions(int robots) {
   return out;
 }
 
-void FormationParams::resolve(double diameter) {
-  if (positions.empty()) positions = defaultPositions(robots);
+void FormationParams::resolve(double diameter, const TetherParams& tethers) {
+  if (positions.empty()) positions = layoutFor(robots, tethers, diameter);
   if (static_cast<int>(positions.size()) != robots) {
     throw InputError("lists " + std::to_string(positions.size()) + " positions but robots is " +
                          std::to_string(robots) + " (omit positions_m for the default grid)",

@@ -90,6 +90,17 @@ bool ClimbProblem::slackInFlight(std::span<const std::uint32_t> from,
   const double reach = scenario_.tethers.rest_length + rules_.flight_slack;
   const double r = scenario_.robot.radius();
   const std::size_t n = from.size();
+  // Only a tether with a flying robot at one end can pull a hop off its course: one between
+  // two gripping robots may be taut (the stance's statics hold it) without touching the flight.
+  std::array<bool, kMaxStanceRobots> flies{};
+  for (std::size_t k = 0; k < n; ++k) flies[k] = from[k] != to[k];
+  auto flying = [&](int robot) { return flies[static_cast<std::size_t>(robot)]; };
+  std::vector<std::array<int, 2>> pairs;
+  for (const std::array<int, 2>& e : robot_pairs_) {
+    if (flying(e[0]) || flying(e[1])) pairs.push_back(e);
+  }
+  const bool hub = std::any_of(hub_robots_.begin(), hub_robots_.end(), flying);
+  if (pairs.empty() && !hub) return true;
   std::array<Eigen::Vector3d, kMaxStanceRobots> a, b, p;
   for (std::size_t k = 0; k < n; ++k) {
     a[k] = sites_.robotCentre(from[k], r);
@@ -98,12 +109,13 @@ bool ClimbProblem::slackInFlight(std::span<const std::uint32_t> from,
   std::array<Eigen::Vector3d, kMaxStanceRobots> tied;
   for (double s : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     for (std::size_t k = 0; k < n; ++k) p[k] = a[k] + s * (b[k] - a[k]);
-    for (const std::array<int, 2>& e : robot_pairs_) {
+    for (const std::array<int, 2>& e : pairs) {
       if ((p[static_cast<std::size_t>(e[0])] - p[static_cast<std::size_t>(e[1])]).norm() > reach)
         return false;
     }
-    if (hub_robots_.empty()) continue;
-    // Quick accept: the centroid reaches them all; else the smallest ball decides.
+    if (!hub) continue;
+    // The massless hub pulls nobody while a point within the rest length of every robot tied
+    // to it exists. Quick accept: the centroid reaches them all; else the smallest ball decides.
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < hub_robots_.size(); ++k) {
       tied[k] = p[static_cast<std::size_t>(hub_robots_[k])];
@@ -137,16 +149,14 @@ void ClimbProblem::buildRoute() {
   nz_ = static_cast<int>(std::floor((z_max - z_min_) / cell)) + 1;
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_);
   std::vector<int> total(cells, 0), usable(cells, 0);
-  auto cellOf = [&](const Eigen::Vector3d& p) {
-    const int i = std::clamp(static_cast<int>(std::floor((p.x() - x_min_) / cell)), 0, nx_ - 1);
-    const int k = std::clamp(static_cast<int>(std::floor((p.z() - z_min_) / cell)), 0, nz_ - 1);
-    return static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) +
-           static_cast<std::size_t>(i);
-  };
+  cell_top_z_.assign(cells, -std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < sites_.size(); ++i) {
     const std::size_t c = cellOf(sites_.site(i).position);
     ++total[c];
-    if (sites_.site(i).usable) ++usable[c];
+    if (sites_.site(i).usable) {
+      ++usable[c];
+      cell_top_z_[c] = std::max(cell_top_z_[c], sites_.site(i).position.z());
+    }
   }
   // Dijkstra from the goal's rows over 8-neighbours; a cell's step costs its size times
   // 1 + 3 (share of its sites that do not hold).
@@ -205,6 +215,51 @@ void ClimbProblem::buildRoute() {
     const double along = route_[c] + (centre - p.z());
     site_to_go_[i] = std::isfinite(route_[c]) ? std::max(below, along) : kCutOff;
   }
+}
+
+std::size_t ClimbProblem::cellOf(const Eigen::Vector3d& p) const {
+  const double cell = rules_.route_cell;
+  const int i = std::clamp(static_cast<int>(std::floor((p.x() - x_min_) / cell)), 0, nx_ - 1);
+  const int k = std::clamp(static_cast<int>(std::floor((p.z() - z_min_) / cell)), 0, nz_ - 1);
+  return static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+}
+
+bool ClimbProblem::cutOff(std::span<const std::uint32_t> stance) const {
+  return std::any_of(stance.begin(), stance.end(),
+                     [this](std::uint32_t s) { return site_to_go_[s] >= kCutOff; });
+}
+
+double ClimbProblem::reachableTopZ(std::span<const std::uint32_t> stance) const {
+  // Flood the cells with usable sites from those of the stance (8-neighbours, as the route).
+  std::vector<char> seen(cell_top_z_.size(), 0);
+  std::vector<std::size_t> todo;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t s : stance) {
+    const std::size_t c = cellOf(sites_.site(s).position);
+    top = std::max(top, sites_.site(s).position.z());
+    if (!seen[c]) {
+      seen[c] = 1;
+      todo.push_back(c);
+    }
+  }
+  while (!todo.empty()) {
+    const std::size_t c = todo.back();
+    todo.pop_back();
+    top = std::max(top, cell_top_z_[c]);
+    const int k = static_cast<int>(c / static_cast<std::size_t>(nx_));
+    const int i = static_cast<int>(c % static_cast<std::size_t>(nx_));
+    for (int dk = -1; dk <= 1; ++dk) {
+      for (int di = -1; di <= 1; ++di) {
+        if (k + dk < 0 || k + dk >= nz_ || i + di < 0 || i + di >= nx_) continue;
+        const std::size_t n = static_cast<std::size_t>(k + dk) * static_cast<std::size_t>(nx_) +
+                              static_cast<std::size_t>(i + di);
+        if (seen[n] || !std::isfinite(cell_top_z_[n])) continue;
+        seen[n] = 1;
+        todo.push_back(n);
+      }
+    }
+  }
+  return top;
 }
 
 double ClimbProblem::toGo(std::uint32_t i) const { return site_to_go_[i]; }
@@ -371,10 +426,11 @@ void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
     return;
   }
   const double r = scenario_.robot.radius();
-  std::size_t dead_ends = 0;
+  std::size_t dead_ends = 0, taut = 0;
+  std::vector<std::uint32_t> next;
   auto pick = [&]() {
     out.clear();
-    dead_ends = 0;
+    dead_ends = taut = 0;
     // Copy: looking ahead may rank (and re-rank) other sites, never this one's list in place.
     const std::vector<HopCandidate> best = here.best;
     for (const HopCandidate& c : best) {
@@ -385,6 +441,14 @@ void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
                    (sites_.robotCentre(stance[q], r) - centre).norm() < scenario_.robot.diameter;
       }
       if (overlaps) continue;
+      // A landing its tethers would not let it fly to is no candidate: offering it would
+      // crowd out the shorter hops the formation allows.
+      next.assign(stance.begin(), stance.end());
+      next[rs] = c.site;
+      if (!slackInFlight(stance, next)) {
+        ++taut;
+        continue;
+      }
       // One hop of look-ahead: a site from which this robot could never hop on is a trap
       // that only backtracking over whole segments would get it out of.
       if (rules_.look_ahead && toGo(c.site) > 0.0 && ranked(c.site).best.empty()) {
@@ -403,6 +467,7 @@ void ClimbProblem::candidates(std::span<const std::uint32_t> stance, int robot,
   }
   if (out.empty()) {
     reject(dead_ends > 0 ? "every site ahead within reach is a dead end"
+           : taut > 0    ? std::string(kTautInFlight)
                          : "the sites within reach are taken by other robots");
   }
 }

@@ -6,6 +6,7 @@
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/planner/exact_hop.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -15,22 +16,6 @@ std::string where(const Eigen::Vector3d& p) {
 }
 
 }  // namespace
-
-std::vector<std::uint32_t> startStance(const Scenario& s, const SiteSource& sites, double radius,
-                                       std::string& why) {
-  std::vector<std::uint32_t> stance;
-  for (std::size_t r = 0; r < s.formation.positions.size(); ++r) {
-    const Eigen::Vector3d& p = s.formation.positions[r];
-    const auto site = sites.nearestUsable(Eigen::Vector3d(p.x(), 0.0, p.z()), radius);
-    if (!site) {
-      why = "robot " + std::to_string(r + 1) + " has no usable grip site within " +
-            formatNumber(radius, 3) + " m of its start " + where(p);
-      return {};
-    }
-    stance.push_back(*site);
-  }
-  return stance;
-}
 
 PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal_height,
                          const FixedGaitOptions& o, const ProgressFn& progress) {
@@ -54,7 +39,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
   plan.objective = "none (fixed gait)";
   plan.goal_height = goal_height;
   std::string why;
-  std::vector<std::uint32_t> stance = startStance(s, sites, o.site_radius, why);
+  std::vector<std::uint32_t> stance = layoutStance(s, sites, o.site_radius, why);
   if (stance.empty()) {
     out.status = PlanStatus::invalid_start;
     out.reason = why;

@@ -24,7 +24,7 @@ void Scenario::resolve() {
     throw e.underKey("tethers");
   }
   try {
-    formation.resolve(robot.diameter);
+    formation.resolve(robot.diameter, tethers);
   } catch (const InputError& e) {
     throw e.underKey("formation");
   }

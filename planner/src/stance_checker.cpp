@@ -4,6 +4,7 @@
 #include <limits>
 #include <utility>
 
+#include "cliffhop/core/format.hpp"
 #include "cliffhop/formation/tether_catch.hpp"
 #include "cliffhop/formation/tether_statics.hpp"
 
@@ -109,7 +110,10 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
         std::min(v.equilibrium_margin, u > 0.0 ? 1.0 / u : std::numeric_limits<double>::infinity());
     if (u > 1.0) {
       v.code = StanceCode::kAnchorOverloaded;
-      v.reason = "robot " + std::to_string(r + 1) + "'s grip is overloaded in equilibrium";
+      v.reason = "robot " + std::to_string(r + 1) +
+                 "'s grip is overloaded in equilibrium: its load of " +
+                 formatNumber(eq.wall_forces[static_cast<std::size_t>(r)].norm(), 4) + " N is " +
+                 formatNumber(100.0 * u, 4) + " % of what it holds in that direction";
       return v;
     }
   }

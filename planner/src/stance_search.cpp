@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -48,6 +49,8 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
 
   SearchResult out;
   out.planner = o.planner;
+  out.cut_off = problem->cutOff(start);
+  out.reachable_top_z = problem->reachableTopZ(start);
   const auto t0 = std::chrono::steady_clock::now();
   StanceVerdict first = problem->arrive(start);
   if (!first.valid()) {
@@ -70,6 +73,9 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     out.generated = ours->generated();
   }
   if (ours) out.best_height = ours->bestHeight();
+  out.top_z = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t site : start) out.top_z = std::max(out.top_z, sites.site(site).position.z());
+  if (ours) out.top_z = std::max(out.top_z, ours->topZ());
   for (const ompl_climb::ClimbSetup::Step& step : setup.solutionSteps()) {
     SearchStep st;
     st.stance = step.stance;
@@ -87,6 +93,8 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
       st.contingency_margin = first.equilibrium_margin;
     }
     out.best_height = std::max(out.best_height, problem->heightClimbed(st.stance));
+    for (std::uint32_t site : st.stance)
+      out.top_z = std::max(out.top_z, sites.site(site).position.z());
     out.path.push_back(std::move(st));
   }
   if (!out.solved()) {
@@ -106,6 +114,35 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
 }
 
 namespace {
+
+// Why a search found no route, from the highest grip it reached (\p top_z, frame W) and the
+// rock above it: bare rock beyond a hop's reach blocks the band up to the next usable site;
+// usable rock within reach means the formation's rules stop it, the one refusing most named.
+NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top_z, double start_z,
+                  double goal_z, double reach) {
+  NoRoute nr;
+  nr.highest_m = top_z - start_z;
+  double next = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const PlannerSite& s = sites.site(i);
+    if (s.usable && s.position.z() > top_z + 1e-9) next = std::min(next, s.position.z());
+  }
+  if (!std::isfinite(next)) {
+    nr.blocked_z_m = std::array<double, 2>{top_z, goal_z};
+    nr.reason = "the usable grip sites end at z = " + formatNumber(top_z, 4) + " m, below the goal";
+  } else if (next - top_z > reach) {
+    nr.blocked_z_m = std::array<double, 2>{top_z, next};
+    nr.reason = "bare rock: no usable grip site from z = " + formatNumber(top_z, 4) + " to " +
+                formatNumber(next, 4) + " m, beyond a hop's reach (" + formatNumber(reach, 3) +
+                " m)";
+  } else if (!found.rejections.empty()) {
+    nr.reason = found.rejections.front().first + " (" +
+                std::to_string(found.rejections.front().second) + " moves refused)";
+  } else {
+    nr.reason = found.reason;
+  }
+  return nr;
+}
 
 // Steps a search backs up from a hop that could not be solved exactly before it searches again.
 constexpr std::size_t kRepairBackup = 3;
@@ -211,12 +248,29 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   };
   const double goal_z = lowest(start) + goal_height;
   startPlan(s, sites, start, plan);
+  // A goal above every usable site is out of reach whatever the search does: say so at once.
+  double top_site = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    if (sites.site(i).usable) top_site = std::max(top_site, sites.site(i).position.z());
+  }
+  if (top_site < goal_z - 1e-9) {
+    out.status = PlanStatus::no_route;
+    out.reason = "the goal (z = " + formatNumber(goal_z, 4) +
+                 " m) is above the highest usable grip site of the terrain (z = " +
+                 formatNumber(top_site, 4) + " m)";
+    out.no_route =
+        NoRoute{top_site - lowest(start), out.reason, std::array<double, 2>{top_site, goal_z}};
+    plan.computeTotals();
+    return out;
+  }
   SearchOptions o = options;
   std::vector<std::uint32_t> from = start;
   std::vector<double> mass(start.size(), s.robot.mass);
   double clock = 0.0;
+  double top_z = -std::numeric_limits<double>::infinity();
   for (int repairs = 0;; ++repairs) {
     const SearchResult found = searchStances(s, sites, costs, from, goal_z - lowest(from), o);
+    top_z = std::max(top_z, found.top_z);
     int robot = 0;
     std::string why;
     std::vector<Checkpoint> before;
@@ -225,6 +279,22 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     if (failed == 0) {
       out.status = found.status;
       if (!out.solved()) out.reason = found.reason;
+      if (out.status == PlanStatus::no_route || out.status == PlanStatus::time_limit) {
+        SearchResult evidence = found;
+        if (found.cut_off && found.reachable_top_z > lowest(from) + o.rules.min_rise) {
+          // No way to the goal: every site is as far from it as any other, and the search
+          // has nothing to climb for. Climbing as high as the cells of usable rock reach
+          // shows how far the formation gets, and so where it is stopped.
+          evidence = searchStances(s, sites, costs, from, found.reachable_top_z - lowest(from), o);
+          top_z = std::max(top_z, evidence.top_z);
+        }
+        out.no_route = noRouteOf(sites, evidence, top_z, lowest(start), goal_z, o.rules.reach);
+        if (found.cut_off) {
+          out.reason = "no way up: the formation climbs to " +
+                       formatNumber(out.no_route->highest_m, 4) +
+                       " m and no higher: " + out.no_route->reason;
+        }
+      }
       break;
     }
     if (repairs >= max_repairs) {

@@ -23,9 +23,28 @@ std::string keyOf(ClimbPlanner& p, const PlanRequest& r) {
   return "";
 }
 
-TEST(ApiClimbPlanner, AutoIsThePapersGaitOnTheFlatWall) {
+TEST(ApiClimbPlanner, AutoIsTheStanceSearchOnTheFlatWallToo) {
+  // The search climbs the paper's wall in fewer hops and less propellant than its gait.
   ClimbPlanner planner(gaitScenario(), Terrain());
   PlanRequest request;
+  request.goal_height_m = 5.0;
+  const PlanResult searched = planner.plan(request);
+  ASSERT_EQ(searched.status, PlanStatus::solved) << searched.reason;
+  EXPECT_EQ(searched.plan.planner, "stance-search");
+  request.planner = PlannerKind::fixed_gait;
+  const PlanResult gait = planner.plan(request);
+  ASSERT_EQ(gait.status, PlanStatus::solved) << gait.reason;
+  double p_search = 0.0, p_gait = 0.0;
+  for (double p : searched.plan.totals.propellant_used) p_search += p;
+  for (double p : gait.plan.totals.propellant_used) p_gait += p;
+  EXPECT_LT(p_search, p_gait);
+  EXPECT_LT(searched.plan.hops.size(), gait.plan.hops.size());
+}
+
+TEST(ApiClimbPlanner, TheFixedGaitIsThePapersGait) {
+  ClimbPlanner planner(gaitScenario(), Terrain());
+  PlanRequest request;
+  request.planner = PlannerKind::fixed_gait;
   request.goal_height_m = 2.5;
   const PlanResult r = planner.plan(request);
   ASSERT_EQ(r.status, PlanStatus::solved) << r.reason;
@@ -43,6 +62,7 @@ TEST(ApiClimbPlanner, AutoIsThePapersGaitOnTheFlatWall) {
 TEST(ApiClimbPlanner, ThePlanFileRecordsTheRequest) {
   ClimbPlanner planner(gaitScenario(), Terrain());
   PlanRequest request;
+  request.planner = PlannerKind::fixed_gait;
   request.goal_height_m = 1.2;
   request.hop_rise_m = 0.9;
   const PlanResult r = planner.plan(request);
@@ -61,7 +81,13 @@ TEST(ApiClimbPlanner, AWallTooShortHasNoRouteAndSaysWhere) {
   const PlanResult r = planner.plan(request);
   EXPECT_EQ(r.status, PlanStatus::no_route);
   EXPECT_FALSE(r.solved());
-  EXPECT_THAT(r.reason, HasSubstr("stuck at height"));
+  // The sites end 2 m above the start: the goal 3 m up is out of reach, said without a search.
+  EXPECT_THAT(r.reason, HasSubstr("is above the highest usable grip site"));
+  ASSERT_TRUE(r.no_route.has_value());
+  ASSERT_TRUE(r.no_route->blocked_z_m.has_value());
+  EXPECT_NEAR((*r.no_route->blocked_z_m)[0], 2.0, 1e-9);
+  EXPECT_NEAR((*r.no_route->blocked_z_m)[1], 3.0, 1e-9);
+  EXPECT_NEAR(r.no_route->highest_m, 2.0, 1e-9);
 }
 
 TEST(ApiClimbPlanner, NoSiteNearAStartIsAnInvalidStart) {

@@ -232,8 +232,8 @@ check "budget weak grips: the contingency binds" python3 -c "import json; d=json
 # The fixed-gait planner (its own stances on a 1 cm grid, every hop by Ipopt) agrees with the
 # bound: a centimetre inside it climbs, a centimetre beyond it is stuck (exit 3).
 read -r rise_in rise_out k_best < <(python3 -c "import json, math; o=json.load(open('$tmp/budget.json'))['optimised']; b=o['rise_bound_m']; print(math.floor(b*100)/100 - 0.01, math.ceil(b*100)/100 + 0.01, o['hop_at_once'])")
-check "plan inside the optimised bound climbs" run 0 plan --hop-rise "$rise_in" --hop-at-once "$k_best" --goal-height 5
-check "plan beyond the optimised bound is stuck" run 3 plan --hop-rise "$rise_out" --hop-at-once "$k_best" --goal-height 5
+check "plan inside the optimised bound climbs" run 0 plan --planner fixed-gait --hop-rise "$rise_in" --hop-at-once "$k_best" --goal-height 5
+check "plan beyond the optimised bound is stuck" run 3 plan --planner fixed-gait --hop-rise "$rise_out" --hop-at-once "$k_best" --goal-height 5
 
 # cliffhop montecarlo --model tethered|dynamic: per-anchor loads from the tether statics and
 # the dynamic catch, with the cascade; on the stiff pretensioned X of the example.
@@ -370,7 +370,7 @@ tethers:
   stiffness_n_m: 30
   max_length_m: 3.0
 EOF
-check "simulate: plan to 2.5 m" run 0 plan --scenario "$tmp/gait.yaml" --goal-height 2.5 --out "$tmp/sim-plan.json"
+check "simulate: plan to 2.5 m" run 0 plan --planner fixed-gait --scenario "$tmp/gait.yaml" --goal-height 2.5 --out "$tmp/sim-plan.json"
 check "simulate plain" run 0 simulate "$tmp/sim-plan.json" --json --csv "$tmp/sim.csv"
 check "simulate json keys" python3 - "$tmp/out" <<'PY'
 import json, sys
@@ -605,7 +605,7 @@ e = json.load(open('$tmp/out'))['error']
 assert e['file'].endswith('neg.yaml') and e['line'] == 2 and e['key'] == 'robot.mass_kg', e
 "
 check "plan stuck says where" run 3 plan --planner stance-search --goal-height 3 --wall-height 2
-check "plan stuck message" has "stuck at height" "$tmp/out"
+check "plan stuck message" has "is above the highest usable grip site" "$tmp/out"
 
 # The paper reproduced: bad options are exit 2 naming the option; --json summarises the report.
 check "reproduce help" run 0 reproduce --help

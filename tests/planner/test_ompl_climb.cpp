@@ -21,6 +21,8 @@
 #include "cliffhop/planner/ompl/stance_goal.hpp"
 #include "cliffhop/planner/ompl/stance_search_planner.hpp"
 #include "cliffhop/planner/stance_search.hpp"
+#include "cliffhop/planner/start_stance.hpp"
+#include "masked_wall.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -44,31 +46,12 @@ const HopCostModel& marsTable() {
 }
 
 /// A flat wall with a band of unusable sites (a polished slab) across it, but for a gap.
-class SlabWall final : public SiteSource {
- public:
-  SlabWall(double slab_z0, double slab_z1, double gap_x0, double gap_x1)
-      : wall_(-0.5, 6.0, -0.2, 12.0, 0.1, formation::GripCapacity::isotropic(45.0, 0.1)) {
-    for (std::size_t i = 0; i < wall_.size(); ++i) {
-      PlannerSite s = wall_.site(i);
-      const Eigen::Vector3d& p = s.position;
-      if (p.z() > slab_z0 && p.z() < slab_z1 && !(p.x() > gap_x0 && p.x() < gap_x1)) {
-        s.usable = false;
-      }
-      sites_.push_back(s);
-    }
-  }
-  [[nodiscard]] std::size_t size() const override { return sites_.size(); }
-  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
-  void near(const Eigen::Vector3d& p, double radius,
-            std::vector<std::uint32_t>& out) const override {
-    wall_.near(p, radius, out);
-  }
-  [[nodiscard]] std::optional<SignedDistance> clearance() const override { return std::nullopt; }
-
- private:
-  FlatWallSites wall_;
-  std::vector<PlannerSite> sites_;
-};
+// A slab of bare rock from slab_z0 to slab_z1 across the wall (x -0.5 to 6 m), but for a gap
+// from gap_x0 to gap_x1.
+test::MaskedWall slabWall(double slab_z0, double slab_z1, double gap_x0, double gap_x1) {
+  return test::MaskedWall(-0.5, 6.0, -0.2, 12.0, 0.1,
+                          {{-1.0, gap_x0, slab_z0, slab_z1}, {gap_x1, 7.0, slab_z0, slab_z1}});
+}
 
 struct Climb {
   Scenario scenario = defaultScenario();
@@ -76,7 +59,7 @@ struct Climb {
   std::shared_ptr<const ClimbProblem> problem;
   explicit Climb(double goal, SearchObjective objective = {}) {
     std::string why;
-    const auto start = startStance(scenario, sites, 0.05, why);
+    const auto start = layoutStance(scenario, sites, 0.05, why);
     problem = std::make_shared<const ClimbProblem>(scenario, sites, marsTable(), start, goal,
                                                    ClimbRules{}, objective);
   }
@@ -127,11 +110,38 @@ TEST(ClimbProblem, TethersMustBeAbleToStaySlackInFlight) {
   EXPECT_TRUE(unruled.slackInFlight(a, out));
 }
 
+TEST(ClimbProblem, OnlyTheFlyingRobotsTethersMustStaySlack) {
+  // A chain 1-2-3 of 1 m tethers: robots 2 and 3 grip 1.4 m apart, their tether taut between
+  // two anchors (the statics hold it), robot 1 0.8 m beside robot 2. Robot 1 hopping 0.3 m up
+  // stays within 1 m of robot 2: nothing pulls it, whatever holds 2 and 3 together. Robot 3
+  // hopping 0.3 m up flies on a taut tether.
+  Scenario s = defaultScenario();
+  s.formation.robots = 3;
+  s.tethers.topology = formation::TetherTopology::kChain;
+  s.tethers.rest_length = 1.0;
+  s.formation.positions = {{0.0, 0, 0.0}, {0.8, 0, 0.0}, {2.2, 0, 0.0}};
+  s.resolve();
+  const FlatWallSites wall(-0.5, 3.0, -0.2, 3.0, 0.1,
+                           formation::GripCapacity::isotropic(45.0, 0.1));
+  std::string why;
+  const auto a = layoutStance(s, wall, 0.05, why);
+  ASSERT_FALSE(a.empty()) << why;
+  const ClimbProblem p(s, wall, marsTable(), a, 2.0);
+  auto up = [&](std::size_t robot) {
+    std::vector<std::uint32_t> b = a;
+    b[robot] = *wall.nearestUsable(wall.site(a[robot]).position + Eigen::Vector3d(0, 0, 0.3), 0.05);
+    return b;
+  };
+  EXPECT_TRUE(p.slackInFlight(a, up(0)));
+  EXPECT_FALSE(p.slackInFlight(a, up(2)));
+}
+
 TEST(ClimbProblem, TheCoarseRouteGoesRoundASlabThroughItsGap) {
   const Scenario s = defaultScenario();
-  const SlabWall wall(3.0, 4.5, 3.5, 5.5);  // slab from 3 to 4.5 m high, gap at x 3.5..5.5
+  const test::MaskedWall wall =
+      slabWall(3.0, 4.5, 3.5, 5.5);  // slab from 3 to 4.5 m high, gap at x 3.5..5.5
   std::string why;
-  const auto start = startStance(s, wall, 0.1, why);
+  const auto start = layoutStance(s, wall, 0.1, why);
   ASSERT_FALSE(start.empty()) << why;
   const ClimbProblem p(s, wall, marsTable(), start, 7.0);
   // Below the slab, far from the gap, the way round is longer than the height; at the gap

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cliffhop/planner/start_stance.hpp"
+#include "masked_wall.hpp"
+
 namespace cliffhop::planner {
 namespace {
 
@@ -29,7 +32,7 @@ struct Wall {
   std::vector<std::uint32_t> start;
   Wall() {
     std::string why;
-    start = startStance(scenario, sites, 0.05, why);
+    start = layoutStance(scenario, sites, 0.05, why);
   }
 };
 
@@ -60,6 +63,26 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   EXPECT_LT(searched, fixed);
   EXPECT_GE(plan.plan.totals.height_climbed, 5.0);
   EXPECT_GE(plan.plan.totals.worst_contingency_margin, 1.0);
+}
+
+TEST(StanceSearch, ABandOfBareRockAcrossTheWallIsNoRouteWithItsBand) {
+  // Bare rock across the whole wall from z = 4 to 8 m: the formation gets to the band and no
+  // further. The answer says how high it got and which band stops it.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-1.0, 4.0, -0.2, 12.0, 0.1, {{-2.0, 5.0, 4.0, 8.0}});
+  std::string why;
+  const auto start = layoutStance(s, wall, 0.06, why);
+  ASSERT_FALSE(start.empty()) << why;
+  const PlanResult r =
+      planClimb(s, wall, marsTable(), start, 10.0, SearchOptions{}, "propellant", 0);
+  EXPECT_EQ(r.status, PlanStatus::no_route) << r.reason;
+  ASSERT_TRUE(r.no_route.has_value());
+  EXPECT_NEAR(r.no_route->highest_m, 4.0, 0.11);
+  ASSERT_TRUE(r.no_route->blocked_z_m.has_value()) << r.no_route->reason;
+  EXPECT_NEAR((*r.no_route->blocked_z_m)[0], 4.0, 0.11);
+  EXPECT_NEAR((*r.no_route->blocked_z_m)[1], 8.0, 0.11);
+  EXPECT_THAT(r.no_route->reason, HasSubstr("bare rock"));
+  EXPECT_THAT(r.reason, HasSubstr("no way up: the formation climbs to"));
 }
 
 TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {

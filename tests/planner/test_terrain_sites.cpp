@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/stance_search.hpp"
 #include "cliffhop/terrain/cliff.hpp"
 #include "cliffhop/terrain/microspine_model.hpp"
@@ -63,7 +64,7 @@ TEST(TerrainSites, TheSearchClimbsAGeneratedCliffAndEveryHopSolvesExactly) {
   limits.touchdown_speed_max = s.microspines.touchdown_speed_max;
   const HopCostModel table(s.robot, dynamics::GravityField::of(s.body), limits);
   std::string why;
-  const auto start = startStance(s, sites, 0.35, why);
+  const auto start = layoutStance(s, sites, 0.35, why);
   ASSERT_FALSE(start.empty()) << why;
   const SearchResult found = searchStances(s, sites, table, start, 8.0, SearchOptions{});
   ASSERT_TRUE(found.solved()) << found.reason;

@@ -11,7 +11,7 @@ bin=$build/apps/cliffhop
 [ -x "$bin" ] || { echo "readme_image: no $bin (build it first: scripts/build)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$bin" plan --goal-height 5 --out "$tmp/plan.json" >/dev/null 2>&1
+"$bin" plan --planner fixed-gait --goal-height 5 --out "$tmp/plan.json" >/dev/null 2>&1
 "$bin" simulate "$tmp/plan.json" --fail-grip robot=4,hop=1 --html "$tmp/replay.html" >/dev/null 2>&1
 mkdir -p "$(dirname "$out")"
 CLIFFHOP_NODE_MODULES=$build/web/node_modules node tests/web/screenshot.mjs "$tmp/replay.html" "$out" \

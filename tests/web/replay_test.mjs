@@ -61,7 +61,7 @@ async function main() {
   const html = join(out, "replay.html");
   const csv = join(out, "replay.csv");
   const started = Date.now();
-  cliffhop(["plan", "--goal-height", "2.5", "--out", plan]);
+  cliffhop(["plan", "--planner", "fixed-gait", "--goal-height", "2.5", "--out", plan]);
   const summary = JSON.parse(cliffhop(["simulate", plan, "--fail-grip", "robot=4,hop=1", "--csv", csv,
     "--html", html, "--json"]));
   console.log(`plan + simulate: ${((Date.now() - started) / 1000).toFixed(1)} s`);

@@ -57,7 +57,7 @@ bool HopMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) c
     }
   }
   if (!p.slackInFlight(a, b)) {
-    p.reject("a tether would go taut in flight");
+    p.reject(std::string(kTautInFlight));
     ++invalid_;
     return false;
   }

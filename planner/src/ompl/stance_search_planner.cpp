@@ -118,6 +118,12 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
       Stance(space->stance(start_state).begin(), space->stance(start_state).end())};
   std::vector<std::size_t> segment_starts;  // index in committed where each segment began
   double best_height = p.heightClimbed(committed.front());
+  auto topOf = [&p](const Stance& stance) {
+    double z = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t site : stance) z = std::max(z, p.sites().site(site).position.z());
+    return z;
+  };
+  double top_z = topOf(committed.front());
   double horizon = horizon_;
   double weight = weight_;
   int retries = 0;
@@ -154,6 +160,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
       const Stance stance = nodes[uid].stance;
       const double g = nodes[uid].g;
       best_height = std::max(best_height, p.heightClimbed(stance));
+      top_z = std::max(top_z, topOf(stance));
       space->set(a, stance);
       if (p.stanceToGo(stance) <= target + 1e-12 || goal->isSatisfied(a)) {
         found = id;
@@ -253,6 +260,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   si_->freeState(b);
   if (!reached) committed = best_committed;
   best_height_ = best_height;
+  top_z_ = top_z;
 
   // The committed stances as a control path: each step's control is the hop that made it.
   const auto* csi = static_cast<const oc::SpaceInformation*>(si_.get());

@@ -18,6 +18,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -79,6 +80,10 @@ struct HopCandidate {
   HopCost cost{};
   double key{0.0};  ///< cost of the hop less the weighted progress it makes (smaller first)
 };
+
+/// Why a hop is refused when a tether of its robot would go taut on the way
+/// (ClimbRules::flight_slack).
+inline constexpr std::string_view kTautInFlight = "a tether would go taut in flight";
 
 /// Counts of why moves were refused: where a search is stuck.
 using RejectionLog = std::map<std::string, std::size_t>;
@@ -157,6 +162,13 @@ class ClimbProblem {
   /// Forget the refusals and the cache (a new run).
   void clearRejections() const;
 
+  /// Whether the coarse route has no way from \p stance to the goal: some robot's site lies
+  /// in a cell that no chain of cells with usable sites joins to the goal's.
+  [[nodiscard]] bool cutOff(std::span<const std::uint32_t> stance) const;
+  /// The highest usable site, frame W [m], of the cells a chain of cells with usable sites
+  /// joins to those of \p stance's sites: as high as the coarse route lets the formation go.
+  [[nodiscard]] double reachableTopZ(std::span<const std::uint32_t> stance) const;
+
   /// The coarse route's distance to go at each cell centre, row-major by z then x [m], and
   /// its grid, for reports.
   [[nodiscard]] const std::vector<double>& routeField() const { return route_; }
@@ -195,6 +207,8 @@ class ClimbProblem {
   int nx_{0}, nz_{0};
   std::vector<double> route_;
   std::vector<double> site_to_go_;
+  std::vector<double> cell_top_z_;  // highest usable site of each cell; -inf for none
+  [[nodiscard]] std::size_t cellOf(const Eigen::Vector3d& p) const;
   // Book-keeping of refusals and the last contingency verdict.
   mutable RejectionLog rejected_;
   mutable std::vector<std::uint32_t> leave_stance_;

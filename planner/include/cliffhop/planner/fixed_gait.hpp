@@ -31,10 +31,4 @@ struct FixedGaitOptions {
                                        double goal_height, const FixedGaitOptions& options = {},
                                        const ProgressFn& progress = {});
 
-/// The start stance: for every robot the usable site nearest its scenario position projected
-/// onto the wall, within \p radius [m]. Empty, with \p why set, when a robot has none.
-[[nodiscard]] std::vector<std::uint32_t> startStance(const Scenario& scenario,
-                                                     const SiteSource& sites, double radius,
-                                                     std::string& why);
-
 }  // namespace cliffhop::planner

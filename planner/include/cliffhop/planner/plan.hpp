@@ -5,6 +5,7 @@
 /// `cliffhop simulate`; the JSON carries the whole resolved scenario, so a plan file is all a
 /// simulation needs (with the terrain file it names).
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -96,11 +97,27 @@ inline constexpr Choice<PlanStatus> kPlanStatusNames[] = {
 };
 
 /// The outcome of a planner.
+/// The evidence of a climb with no route: how high the formation got and what stopped it.
+struct NoRoute {
+  /// The highest any robot of the formation gripped, over every stance the search reached,
+  /// above the start's lowest site [m].
+  double highest_m{0.0};
+  /// Which constraint stops it: bare rock beyond a hop's reach, or the rule that refused the
+  /// most moves (a tether taut in flight, the contingency, ...).
+  std::string reason;
+  /// The band of the wall that blocks the way, frame W heights [m]: from the highest grip
+  /// reached to the lowest usable site above it, when that is beyond a hop's reach; nothing
+  /// when usable rock is within reach and a rule of the formation, not the rock, stops it.
+  std::optional<std::array<double, 2>> blocked_z_m;
+};
+
 struct PlanResult {
   PlanStatus status{PlanStatus::no_route};
   std::string reason;  ///< when not solved: where the planner stopped and why
   Plan plan;           ///< the hops planned (up to where it stopped, when not solved)
   int repairs{0};      ///< hops the search planned round because no exact solve made them
+  /// When status is no_route (or time_limit): how far the search got, and what stopped it.
+  std::optional<NoRoute> no_route;
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }
 };
 

@@ -13,7 +13,7 @@ namespace cliffhop::planner {
 
 /// Which planner makes the plan.
 enum class PlannerKind {
-  automatic,      ///< fixed_gait on the paper's flat wall, stance_search on a terrain
+  automatic,      ///< the best planner for any wall: stance_search
   fixed_gait,     ///< the paper's gait: each robot in turn hops hop_rise_m straight up
   stance_search,  ///< weighted A* over grip-site stances in segments of horizon_m (ours)
   rrt,            ///< OMPL's control planners on the same problem, a hop being a control
@@ -60,6 +60,9 @@ struct PlanRequest {
   int hop_at_once{1};            ///< robots hopping at the same time
   double hop_rise_m{1.27};       ///< rise of a fixed-gait hop [m] (the paper: 1.27 m)
   double site_radius_m{0.35};    ///< how far from its ideal point a robot may grip [m]
+  /// How far the search may move the formation's layout to find a valid start stance [m]; 0:
+  /// anywhere along the foot of the cliff.
+  double start_search_radius_m{0.0};
   double time_limit_s{0.0};      ///< stop the search after this long [s]; 0: the planner's own
   double horizon_m{4.0};         ///< stance search: progress of each committed segment [m]
   double heuristic_weight{3.0};  ///< stance search: w of weighted A* [-]
@@ -69,9 +72,9 @@ struct PlanRequest {
     v.number("goal_height_m", s.goal_height_m, Bounds::open(0.0, 1e5), "m",
              "height every robot must reach above the start");
     v.choice("planner", s.planner, std::span<const Choice<PlannerKind>>(kPlannerKindNames),
-             "auto (fixed-gait on the flat wall, stance-search on a terrain), fixed-gait (the "
-             "paper's gait), stance-search (weighted A* over stances) or one of OMPL's control "
-             "planners: rrt, kpiece, sst, est, pdst");
+             "auto (the best planner, on the flat wall and on a terrain alike: stance-search), "
+             "fixed-gait (the paper's gait, the baseline), stance-search (weighted A* over "
+             "stances) or one of OMPL's control planners: rrt, kpiece, sst, est, pdst");
     v.choice("objective", s.objective, std::span<const Choice<PlanObjective>>(kPlanObjectiveNames),
              "what the search minimises: propellant, time, risk or weighted");
     v.number("weight_propellant_per_kg", s.weight_propellant_per_kg, Bounds::nonNegative(), "1/kg",
@@ -84,6 +87,10 @@ struct PlanRequest {
     v.number("hop_rise_m", s.hop_rise_m, Bounds::open(0.0, 100.0), "m", "rise of a fixed-gait hop");
     v.number("site_radius_m", s.site_radius_m, Bounds::open(0.0, 100.0), "m",
              "how far from its ideal point (and from its start) a robot may grip");
+    v.number("start_search_radius_m", s.start_search_radius_m, Bounds::closed(0.0, 1e5), "m",
+             "how far the planner may move the formation from positions_m to find a valid start "
+             "stance; 0: anywhere along the foot of the cliff (the fixed gait starts where the "
+             "formation is put)");
     v.number("time_limit_s", s.time_limit_s, Bounds::closed(0.0, 1e7), "s",
              "stop the search after this long; 0: none for stance-search, 10 s for OMPL's");
     v.number("horizon_m", s.horizon_m, Bounds::closed(0.0, 1e5), "m",

@@ -56,7 +56,14 @@ struct SearchResult {
   std::size_t expansions{0};     ///< stances expanded (stance-search)
   std::size_t generated{0};      ///< successor stances checked (stance-search)
   double best_height{0.0};       ///< highest lowest-robot height of the path [m]
-  double seconds{0.0};           ///< time the planner ran [s]
+  /// Highest grip of any robot over the stances searched (stance-search) or on the path,
+  /// frame W [m].
+  double top_z{0.0};
+  /// The coarse route has no way from the start to the goal (ClimbProblem::cutOff), and how
+  /// high it lets the formation go, frame W [m] (ClimbProblem::reachableTopZ).
+  bool cut_off{false};
+  double reachable_top_z{0.0};
+  double seconds{0.0};  ///< time the planner ran [s]
   /// Why moves were refused, most frequent first: the search's view of where it is stuck.
   std::vector<std::pair<std::string, std::size_t>> rejections;
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }

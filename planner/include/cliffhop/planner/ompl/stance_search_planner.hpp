@@ -52,6 +52,8 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   [[nodiscard]] std::size_t generated() const { return generated_; }
   /// Highest lowest-robot height the last solve reached above the start [m].
   [[nodiscard]] double bestHeight() const { return best_height_; }
+  /// Highest grip of any robot over the stances the last solve expanded, frame W [m].
+  [[nodiscard]] double topZ() const { return top_z_; }
 
  private:
   double weight_{3.0};
@@ -61,6 +63,7 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   std::size_t expansions_{0};
   std::size_t generated_{0};
   double best_height_{0.0};
+  double top_z_{0.0};
   void freeDataStates() const;
 
   std::vector<std::vector<std::uint32_t>> last_path_;
