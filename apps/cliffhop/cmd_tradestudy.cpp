@@ -4,7 +4,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <map>
@@ -195,22 +197,393 @@ std::string whyMeasured(const analysis::MeasuredStudy& st, const analysis::Trade
   return s;
 }
 
+/// The command line of `cliffhop tradestudy`. The study's own options arrive as text in
+/// `given` and `flags`, one entry per declared field, and are applied by the library.
+struct TradeStudyCommandOptions {
+  CommonOptions common;
+  std::string robots{"2-8"};
+  std::string hop_at_once{"1,2"};
+  std::uint64_t seed{1};
+  int threads{0};
+  std::string study_file;
+  bool no_measured{false};
+  bool no_sensitivity{false};
+  std::map<std::string, std::string> given;
+  std::map<std::string, bool> flags;
+};
+
+/// The formation sizes N compared and the counts n of robots hopping at once.
+struct StudySizes {
+  std::vector<int> robots;
+  std::vector<int> hop;
+};
+
+StudySizes sizesFrom(const TradeStudyCommandOptions& o) {
+  StudySizes s;
+  s.robots = parseIntList(o.robots, "--robots", kListLimits);
+  for (int r : s.robots) {
+    if (r < 2 || r > 8) {
+      throw InputError("must be in 2-8, got " + std::to_string(r), "--robots");
+    }
+  }
+  if (s.robots.size() < 2) {
+    throw InputError("must name at least two formation sizes to compare, got '" + o.robots + "'",
+                     "--robots");
+  }
+  s.hop = parseIntList(o.hop_at_once, "--hop-at-once", kListLimits);
+  for (int n : s.hop) {
+    if (n < 1 || n > 7) {
+      throw InputError("must be in 1-7 (someone must stay anchored), got " + std::to_string(n),
+                       "--hop-at-once");
+    }
+  }
+  if (o.threads < 0) {
+    throw InputError("must be >= 0, got " + std::to_string(o.threads), "--threads");
+  }
+  return s;
+}
+
+/// The study's options: the defaults, then the --study file, then the flags given; a bad value
+/// from the command line is named by its flag.
+analysis::TradeStudyOptions studyOptionsFrom(const TradeStudyCommandOptions& o,
+                                             const CLI::App& sub) {
+  analysis::TradeStudyOptions opts;
+  if (!o.study_file.empty()) opts = analysis::loadTradeStudyOptions(o.study_file, opts);
+  std::vector<std::pair<std::string, std::string>> settings;
+  for (const auto& [key, value] : o.given) {
+    if (sub.count(dashed(key)) > 0) settings.emplace_back(key, value);
+  }
+  for (const auto& [key, on] : o.flags) {
+    if (on) settings.emplace_back(key, "true");
+  }
+  try {
+    analysis::applyTradeStudySettings(opts, settings, "command line");
+  } catch (const InputError& e) {
+    throw InputError(e.detail(), e.key().empty() ? std::string() : dashed(e.key()));
+  }
+  opts.seed = o.seed;
+  opts.threads = o.threads;
+  return opts;
+}
+
+/// What the study computes; the sensitivities and the paper check are left empty under
+/// --no-sensitivity, the measured parts under --no-measured.
+struct StudyResults {
+  std::vector<analysis::FormulaStudy> formula;  ///< per hop-at-once
+  std::vector<analysis::SensitivityRow> formula_sensitivity;
+  std::optional<analysis::PaperCheck> paper;
+  std::vector<std::vector<analysis::ClimbMeasurement>> climbs;  ///< per hop-at-once, per N
+  std::vector<analysis::MeasuredStudy> measured;                ///< per hop-at-once
+  std::vector<analysis::SensitivityRow> measured_sensitivity;
+};
+
+void runFormula(const planner::Scenario& scenario, const analysis::TradeStudyOptions& opts,
+                const StudySizes& sizes, bool sensitivity, Progress& progress, StudyResults& out) {
+  for (int n : sizes.hop) {
+    progress.step("formula, " + std::to_string(n) + " at once");
+    out.formula.push_back(analysis::runFormulaStudy(scenario, opts, sizes.robots, n));
+  }
+  if (sensitivity) {
+    progress.step("how the formula optimum moves");
+    out.formula_sensitivity = analysis::formulaSensitivity(scenario, opts, sizes.robots, sizes.hop);
+    progress.step("the paper check");
+    out.paper = analysis::paperCheck(scenario, opts);
+  }
+}
+
+void runMeasured(const planner::Scenario& scenario, const analysis::TradeStudyOptions& opts,
+                 const StudySizes& sizes, bool sensitivity, Progress& progress, StudyResults& out) {
+  const std::vector<int>& robots = sizes.robots;
+  const std::vector<int>& hop = sizes.hop;
+  const int total = static_cast<int>(robots.size() * hop.size());
+  int base = 0;
+  for (int n : hop) {
+    const auto per_n = static_cast<double>(robots.size());
+    out.climbs.push_back(
+        analysis::measureClimbs(scenario, opts, robots, n, [&](double f, const std::string&) {
+          const int done = static_cast<int>(std::lround(f * per_n));
+          progress.step(
+              std::string(opts.climb == analysis::ClimbSource::kPlan ? "planning" : "budgeting") +
+              " " + std::to_string(base + done) + " of " + std::to_string(total) + " climbs");
+        }));
+    base += static_cast<int>(robots.size());
+  }
+  progress.step("Monte Carlo of P(fall)");
+  const int max_failing = *std::max_element(hop.begin(), hop.end());
+  const int spines[] = {opts.engaged_spines};
+  const analysis::FallTable falls =
+      analysis::fallTable(scenario, opts, opts.load_model, robots, spines, max_failing);
+  for (std::size_t k = 0; k < hop.size(); ++k) {
+    out.measured.push_back(analysis::scoreMeasured(opts, out.climbs[k], hop[k], falls));
+  }
+  if (sensitivity) {
+    progress.step("how the measured optimum moves");
+    out.measured_sensitivity =
+        analysis::measuredSensitivity(scenario, opts, robots, hop, out.climbs);
+  }
+}
+
+// ---- JSON -----------------------------------------------------------------------------------
+
+nlohmann::ordered_json formulaStudyJson(const analysis::FormulaStudy& st) {
+  nlohmann::ordered_json js;
+  js["hop_at_once"] = st.hop_at_once;
+  js["rows"] = nlohmann::ordered_json::array();
+  for (const auto& r : st.rows) {
+    nlohmann::ordered_json jr;
+    jr["robots"] = r.robots;
+    jr["feasible"] = r.feasible;
+    if (!r.feasible) jr["reason"] = r.reason;
+    jr["overlaps"] = r.overlaps;
+    jr["raw"] = characteristicsJson(r.raw, true);
+    jr["normalised"] = characteristicsJson(r.normalised, false);
+    jr["fitness"] = r.fitness;
+    js["rows"].push_back(std::move(jr));
+  }
+  js["best_robots"] = st.best;
+  js["ties"] = st.ties;
+  js["lead"] = st.lead;
+  return js;
+}
+
+nlohmann::ordered_json paperCheckJson(const analysis::PaperCheck& paper) {
+  return {{"combinations", paper.combinations},
+          {"matching", paper.matching},
+          {"best_one_at_a_time", paper.best_one},
+          {"best_two_at_once", paper.best_two},
+          {"reproduces_paper", paper.best_one == 4 && paper.best_two == 6}};
+}
+
+nlohmann::ordered_json measuredRowJson(const analysis::MeasuredRow& r,
+                                       const analysis::ClimbMeasurement& c,
+                                       const analysis::TradeStudyOptions& opts) {
+  nlohmann::ordered_json jr;
+  jr["robots"] = r.robots;
+  jr["feasible"] = r.feasible;
+  if (!r.feasible) {
+    jr["reason"] = r.reason;
+  } else {
+    jr["round_time_s"] = c.round_time;
+    jr["round_propellant_kg"] = c.round_propellant;
+    jr["time_s"] = r.time;
+    jr["propellant_kg"] = r.propellant;
+    jr["hop_events"] = r.hop_events;
+    jr["p_fall"] = r.p_fall;
+    jr["p_event"] = r.p_event;
+    jr["p_loss"] = r.p_loss;
+    jr["coverage_m2"] = r.coverage;
+    jr["normalised"] = {{"time", r.n_time},
+                        {"propellant", r.n_propellant},
+                        {"success", r.n_success},
+                        {"coverage", r.n_coverage}};
+    if (opts.climb == analysis::ClimbSource::kPlan) {
+      jr["worst_contingency_margin"] = c.worst_contingency;
+      jr["wall_time_s"] = c.solve_seconds;
+    }
+  }
+  jr["fitness"] = r.fitness;
+  return jr;
+}
+
+nlohmann::ordered_json measuredStudyJson(const analysis::MeasuredStudy& st,
+                                         const std::vector<analysis::ClimbMeasurement>& climbs,
+                                         const analysis::TradeStudyOptions& opts) {
+  nlohmann::ordered_json js;
+  js["hop_at_once"] = st.hop_at_once;
+  js["rows"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < st.rows.size(); ++i) {
+    js["rows"].push_back(measuredRowJson(st.rows[i], climbs[i], opts));
+  }
+  js["best_robots"] = st.best;
+  js["ties"] = st.ties;
+  js["lead"] = st.lead;
+  js["why"] = whyMeasured(st, opts);
+  return js;
+}
+
+void printStudyJson(const planner::Scenario& scenario, const StudySizes& sizes,
+                    const analysis::TradeStudyOptions& opts, const StudyResults& res,
+                    const TradeStudyCommandOptions& o) {
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario.name;
+  j["body"] = scenario.body.name;
+  j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
+  j["robot_mass_kg"] = scenario.robot.mass;
+  j["propellant_per_robot_kg"] = scenario.robot.propellant;
+  j["spine_capacity_n"] = scenario.microspines.capacity_mean;
+  j["robots"] = sizes.robots;
+  j["hop_at_once"] = sizes.hop;
+  j["seed"] = opts.seed;
+  j["options"] = analysis::toJson(opts);
+  j["formula"] = nlohmann::ordered_json::array();
+  for (const auto& st : res.formula) j["formula"].push_back(formulaStudyJson(st));
+  if (!o.no_sensitivity) {
+    j["formula_sensitivity"] = sensitivityJson(res.formula_sensitivity, sizes.hop);
+    j["paper_check"] = paperCheckJson(*res.paper);
+  }
+  if (!o.no_measured) {
+    j["measured"] = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < res.measured.size(); ++k) {
+      j["measured"].push_back(measuredStudyJson(res.measured[k], res.climbs[k], opts));
+    }
+    if (!o.no_sensitivity) {
+      j["measured_sensitivity"] = sensitivityJson(res.measured_sensitivity, sizes.hop);
+    }
+  }
+  printJson(j);
+}
+
+// ---- tables ---------------------------------------------------------------------------------
+
+void printChoices(const planner::Scenario& scenario, const analysis::TradeStudyOptions& opts) {
+  std::cout << "Trade study of the formation size (paper Sec. IV, eqs. 10-14, Figs. 14-15): "
+            << scenario.name << ", " << scenario.body.name
+            << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
+            << formatNumber(scenario.robot.mass) << " kg with "
+            << formatNumber(scenario.robot.propellant) << " kg of propellant, spines of "
+            << formatNumber(scenario.microspines.capacity_mean) << " N\n";
+  std::cout << "Choices: normalisation "
+            << choiceName(analysis::kNormalisationNames, opts.normalisation) << ", spines "
+            << choiceName(analysis::kSpineCountSourceNames, opts.spines) << ", range_over "
+            << choiceName(analysis::kNormalisationRangeNames, opts.range_over) << ", overlaps "
+            << choiceName(analysis::kOverlapModelNames, opts.overlaps) << " ("
+            << overlapFormula(opts.overlaps, opts.overlap_count)
+            << "), r = " << formatNumber(opts.instrument_range)
+            << " m, D = " << formatNumber(opts.separation)
+            << " m, d = " << formatNumber(opts.hop_rise) << " m, accounting "
+            << choiceName(analysis::kAccountingNames, opts.accounting) << "\n";
+}
+
+void printFormulaStudy(const analysis::FormulaStudy& st) {
+  std::cout << "\n== Formula fitness, " << atOnce(st.hop_at_once)
+            << (st.hop_at_once == 1   ? " (Fig. 14)"
+                : st.hop_at_once == 2 ? " (Fig. 15)"
+                                      : "")
+            << "\n";
+  Table t({"N", "spines", "dist [m]", "time [s]", "area [m^2]", "links", "S'", "D'", "T'", "A'",
+           "L'", "fitness", "note"});
+  for (const auto& r : st.rows) {
+    t.add({std::to_string(r.robots), fmt(r.raw.spines), fmt(r.raw.distance), fmt(r.raw.time),
+           fmt(r.raw.area), fmt(r.raw.links, 3), fmt(r.normalised.spines, 3),
+           fmt(r.normalised.distance, 3), fmt(r.normalised.time, 3), fmt(r.normalised.area, 3),
+           fmt(r.normalised.links, 3), fmt(r.fitness, 3), r.feasible ? "" : r.reason});
+  }
+  t.print(std::cout);
+  std::cout << "best: N = " << bestText(st.best, st.lead);
+  if (st.ties.size() > 1) {
+    std::cout << ", tied:";
+    for (int n : st.ties) std::cout << " " << n;
+  }
+  std::cout << "\n";
+}
+
+void printPaperCheck(const analysis::PaperCheck& paper, const analysis::TradeStudyOptions& opts) {
+  std::cout << "\n== The paper's optima (N = 4 one at a time, N = 6 two at once), N = 2-8\n"
+            << "With these options: N = " << paper.best_one << " and N = " << paper.best_two
+            << (paper.best_one == 4 && paper.best_two == 6 ? " (the paper's)"
+                                                           : " (not the paper's)")
+            << ".\n"
+            << paper.matching.size() << " of " << paper.combinations
+            << " combinations of normalisation x spines x range_over x overlaps give both "
+            << "(at r = " << formatNumber(opts.instrument_range)
+            << " m, D = " << formatNumber(opts.separation) << " m):\n";
+  for (const auto& m : paper.matching) std::cout << "  " << m << "\n";
+}
+
+/// The cells of one row of a measured table of \p columns columns.
+std::vector<std::string> measuredRow(const analysis::MeasuredRow& r, int hop_at_once,
+                                     const analysis::TradeStudyOptions& opts, std::size_t columns) {
+  std::vector<std::string> row = {std::to_string(r.robots)};
+  if (!r.feasible) {
+    for (std::size_t c = 1; c + 2 < columns; ++c) row.emplace_back("-");
+    row.emplace_back("0");
+    row.push_back(r.reason);
+    return row;
+  }
+  row.insert(row.end(), {fmt(r.time), fmt(r.propellant), std::to_string(r.hop_events)});
+  for (int f = 0; f < hop_at_once; ++f) {
+    const auto i = static_cast<std::size_t>(f);
+    row.push_back(i < r.p_fall.size() && std::isfinite(r.p_fall[i]) ? fmt(r.p_fall[i], 3) : "-");
+  }
+  row.insert(row.end(),
+             {fmt(r.p_loss, 3), fmt(r.n_time, 3), fmt(r.n_propellant, 3), fmt(r.n_success, 3)});
+  if (opts.coverage_in_measured) row.push_back(fmt(r.n_coverage, 3));
+  row.push_back(fmt(r.fitness, 3));
+  row.emplace_back("");
+  return row;
+}
+
+void printMeasuredStudy(const analysis::MeasuredStudy& st,
+                        const analysis::TradeStudyOptions& opts) {
+  std::cout << "\n== Measured fitness, " << atOnce(st.hop_at_once) << ": time and "
+            << "propellant from the "
+            << (opts.climb == analysis::ClimbSource::kPlan
+                    ? "fixed-gait planner (" + std::to_string(opts.plan_rounds) +
+                          " rounds on a flat wall)"
+                    : std::string("budget"))
+            << ", scaled to " << formatNumber(opts.mission_height, 4)
+            << " m; P(loss) from the Monte Carlo ("
+            << choiceName(analysis::kTradeLoadModelNames, opts.load_model) << ", "
+            << opts.engaged_spines << " spines, grip miss " << formatNumber(opts.grip_miss)
+            << ")\n";
+  std::vector<std::string> header = {"N", "time [s]", "propellant [kg]", "hop events"};
+  for (int f = 1; f <= st.hop_at_once; ++f) {
+    header.push_back("P(fall|" + std::to_string(f) + " miss)");
+  }
+  for (const char* h : {"P(loss)", "T'", "P'", "success'"}) header.emplace_back(h);
+  if (opts.coverage_in_measured) header.emplace_back("A'");
+  header.emplace_back("fitness");
+  header.emplace_back("note");
+  Table t(header);
+  for (const auto& r : st.rows) t.add(measuredRow(r, st.hop_at_once, opts, header.size()));
+  t.print(std::cout, 90);
+  std::cout << "best: N = " << bestText(st.best, st.lead) << ". " << whyMeasured(st, opts) << "\n";
+}
+
+void printStudyTables(const planner::Scenario& scenario, const StudySizes& sizes,
+                      const analysis::TradeStudyOptions& opts, const StudyResults& res,
+                      const TradeStudyCommandOptions& o) {
+  printChoices(scenario, opts);
+  for (const auto& st : res.formula) printFormulaStudy(st);
+  std::cout << "(X' is X normalised to [0, 1], 1 the fittest; fitness = S' D' T' A' L')\n";
+  if (!o.no_sensitivity) {
+    std::cout << "\n== How the formula optimum moves (each line changes one choice)\n";
+    printSensitivity(res.formula_sensitivity, sizes.hop);
+    printPaperCheck(*res.paper, opts);
+  }
+  if (!o.no_measured) {
+    for (const auto& st : res.measured) printMeasuredStudy(st, opts);
+    if (!o.no_sensitivity) {
+      std::cout << "\n== How the measured optimum moves (each line changes one choice; the "
+                   "climbs are reused)\n";
+      printSensitivity(res.measured_sensitivity, sizes.hop);
+    }
+  }
+}
+
+int runTradeStudy(const TradeStudyCommandOptions& o, const CLI::App& sub) {
+  const planner::Scenario scenario = resolveScenario(o.common);
+  const StudySizes sizes = sizesFrom(o);
+  const analysis::TradeStudyOptions opts = studyOptionsFrom(o, sub);
+
+  // Lives until the report is printed: on a terminal it ends its line only then.
+  Progress progress("tradestudy");
+  StudyResults res;
+  runFormula(scenario, opts, sizes, !o.no_sensitivity, progress, res);
+  if (!o.no_measured) runMeasured(scenario, opts, sizes, !o.no_sensitivity, progress, res);
+
+  if (o.common.json) {
+    printStudyJson(scenario, sizes, opts, res, o);
+  } else {
+    printStudyTables(scenario, sizes, opts, res, o);
+  }
+  return int{kExitOk};
+}
+
 }  // namespace
 
 Runner addTradeStudyCommand(CLI::App& app) {
-  struct Options {
-    CommonOptions common;
-    std::string robots{"2-8"};
-    std::string hop_at_once{"1,2"};
-    std::uint64_t seed{1};
-    int threads{0};
-    std::string study_file;
-    bool no_measured{false};
-    bool no_sensitivity{false};
-    std::map<std::string, std::string> given;
-    std::map<std::string, bool> flags;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<TradeStudyCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "tradestudy",
       "The paper's trade study of the formation size N (Sec. IV, eqs. 10-14, Figs. 14-15). For "
@@ -249,298 +622,7 @@ Runner addTradeStudyCommand(CLI::App& app) {
     FieldOptions adder(*sub, o->given, o->flags);
     analysis::TradeStudyOptions::describe(defaults, adder);
   }
-
-  return [o, sub]() {
-    const planner::Scenario scenario = resolveScenario(o->common);
-    const std::vector<int> robots = parseIntList(o->robots, "--robots", kListLimits);
-    for (int r : robots) {
-      if (r < 2 || r > 8) {
-        throw InputError("must be in 2-8, got " + std::to_string(r), "--robots");
-      }
-    }
-    if (robots.size() < 2) {
-      throw InputError("must name at least two formation sizes to compare, got '" + o->robots + "'",
-                       "--robots");
-    }
-    const std::vector<int> hop = parseIntList(o->hop_at_once, "--hop-at-once", kListLimits);
-    for (int n : hop) {
-      if (n < 1 || n > 7) {
-        throw InputError("must be in 1-7 (someone must stay anchored), got " + std::to_string(n),
-                         "--hop-at-once");
-      }
-    }
-    if (o->threads < 0) {
-      throw InputError("must be >= 0, got " + std::to_string(o->threads), "--threads");
-    }
-
-    analysis::TradeStudyOptions opts;
-    if (!o->study_file.empty()) opts = analysis::loadTradeStudyOptions(o->study_file, opts);
-    std::vector<std::pair<std::string, std::string>> settings;
-    for (const auto& [key, value] : o->given) {
-      if (sub->count(dashed(key)) > 0) settings.emplace_back(key, value);
-    }
-    for (const auto& [key, on] : o->flags) {
-      if (on) settings.emplace_back(key, "true");
-    }
-    try {
-      analysis::applyTradeStudySettings(opts, settings, "command line");
-    } catch (const InputError& e) {
-      throw InputError(e.detail(), e.key().empty() ? std::string() : dashed(e.key()));
-    }
-    opts.seed = o->seed;
-    opts.threads = o->threads;
-
-    Progress progress("tradestudy");
-    // The formula fitness.
-    std::vector<analysis::FormulaStudy> formula;
-    for (int n : hop) {
-      progress.step("formula, " + std::to_string(n) + " at once");
-      formula.push_back(analysis::runFormulaStudy(scenario, opts, robots, n));
-    }
-    std::vector<analysis::SensitivityRow> sens;
-    std::optional<analysis::PaperCheck> paper;
-    if (!o->no_sensitivity) {
-      progress.step("how the formula optimum moves");
-      sens = analysis::formulaSensitivity(scenario, opts, robots, hop);
-      progress.step("the paper check");
-      paper = analysis::paperCheck(scenario, opts);
-    }
-    // The measured fitness.
-    std::vector<std::vector<analysis::ClimbMeasurement>> climbs;
-    std::vector<analysis::MeasuredStudy> measured;
-    std::vector<analysis::SensitivityRow> msens;
-    if (!o->no_measured) {
-      const int total = static_cast<int>(robots.size() * hop.size());
-      int base = 0;
-      for (int n : hop) {
-        const auto per_n = static_cast<double>(robots.size());
-        climbs.push_back(
-            analysis::measureClimbs(scenario, opts, robots, n, [&](double f, const std::string&) {
-              const int done = static_cast<int>(std::lround(f * per_n));
-              progress.step(std::string(opts.climb == analysis::ClimbSource::kPlan ? "planning"
-                                                                                   : "budgeting") +
-                            " " + std::to_string(base + done) + " of " + std::to_string(total) +
-                            " climbs");
-            }));
-        base += static_cast<int>(robots.size());
-      }
-      progress.step("Monte Carlo of P(fall)");
-      const int max_failing = *std::max_element(hop.begin(), hop.end());
-      const int spines[] = {opts.engaged_spines};
-      const analysis::FallTable falls =
-          analysis::fallTable(scenario, opts, opts.load_model, robots, spines, max_failing);
-      for (std::size_t k = 0; k < hop.size(); ++k) {
-        measured.push_back(analysis::scoreMeasured(opts, climbs[k], hop[k], falls));
-      }
-      if (!o->no_sensitivity) {
-        progress.step("how the measured optimum moves");
-        msens = analysis::measuredSensitivity(scenario, opts, robots, hop, climbs);
-      }
-    }
-
-    if (o->common.json) {
-      nlohmann::ordered_json j;
-      j["scenario"] = scenario.name;
-      j["body"] = scenario.body.name;
-      j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
-      j["robot_mass_kg"] = scenario.robot.mass;
-      j["propellant_per_robot_kg"] = scenario.robot.propellant;
-      j["spine_capacity_n"] = scenario.microspines.capacity_mean;
-      j["robots"] = robots;
-      j["hop_at_once"] = hop;
-      j["seed"] = opts.seed;
-      j["options"] = analysis::toJson(opts);
-      j["formula"] = nlohmann::ordered_json::array();
-      for (const auto& st : formula) {
-        nlohmann::ordered_json js;
-        js["hop_at_once"] = st.hop_at_once;
-        js["rows"] = nlohmann::ordered_json::array();
-        for (const auto& r : st.rows) {
-          nlohmann::ordered_json jr;
-          jr["robots"] = r.robots;
-          jr["feasible"] = r.feasible;
-          if (!r.feasible) jr["reason"] = r.reason;
-          jr["overlaps"] = r.overlaps;
-          jr["raw"] = characteristicsJson(r.raw, true);
-          jr["normalised"] = characteristicsJson(r.normalised, false);
-          jr["fitness"] = r.fitness;
-          js["rows"].push_back(std::move(jr));
-        }
-        js["best_robots"] = st.best;
-        js["ties"] = st.ties;
-        js["lead"] = st.lead;
-        j["formula"].push_back(std::move(js));
-      }
-      if (!o->no_sensitivity) {
-        j["formula_sensitivity"] = sensitivityJson(sens, hop);
-        j["paper_check"] = {{"combinations", paper->combinations},
-                            {"matching", paper->matching},
-                            {"best_one_at_a_time", paper->best_one},
-                            {"best_two_at_once", paper->best_two},
-                            {"reproduces_paper", paper->best_one == 4 && paper->best_two == 6}};
-      }
-      if (!o->no_measured) {
-        j["measured"] = nlohmann::ordered_json::array();
-        for (std::size_t k = 0; k < measured.size(); ++k) {
-          const auto& st = measured[k];
-          nlohmann::ordered_json js;
-          js["hop_at_once"] = st.hop_at_once;
-          js["rows"] = nlohmann::ordered_json::array();
-          for (std::size_t i = 0; i < st.rows.size(); ++i) {
-            const auto& r = st.rows[i];
-            const auto& c = climbs[k][i];
-            nlohmann::ordered_json jr;
-            jr["robots"] = r.robots;
-            jr["feasible"] = r.feasible;
-            if (!r.feasible) {
-              jr["reason"] = r.reason;
-            } else {
-              jr["round_time_s"] = c.round_time;
-              jr["round_propellant_kg"] = c.round_propellant;
-              jr["time_s"] = r.time;
-              jr["propellant_kg"] = r.propellant;
-              jr["hop_events"] = r.hop_events;
-              jr["p_fall"] = r.p_fall;
-              jr["p_event"] = r.p_event;
-              jr["p_loss"] = r.p_loss;
-              jr["coverage_m2"] = r.coverage;
-              jr["normalised"] = {{"time", r.n_time},
-                                  {"propellant", r.n_propellant},
-                                  {"success", r.n_success},
-                                  {"coverage", r.n_coverage}};
-              if (opts.climb == analysis::ClimbSource::kPlan) {
-                jr["worst_contingency_margin"] = c.worst_contingency;
-                jr["wall_time_s"] = c.solve_seconds;
-              }
-            }
-            jr["fitness"] = r.fitness;
-            js["rows"].push_back(std::move(jr));
-          }
-          js["best_robots"] = st.best;
-          js["ties"] = st.ties;
-          js["lead"] = st.lead;
-          js["why"] = whyMeasured(st, opts);
-          j["measured"].push_back(std::move(js));
-        }
-        if (!o->no_sensitivity) j["measured_sensitivity"] = sensitivityJson(msens, hop);
-      }
-      printJson(j);
-      return int{kExitOk};
-    }
-
-    std::cout << "Trade study of the formation size (paper Sec. IV, eqs. 10-14, Figs. 14-15): "
-              << scenario.name << ", " << scenario.body.name
-              << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
-              << formatNumber(scenario.robot.mass) << " kg with "
-              << formatNumber(scenario.robot.propellant) << " kg of propellant, spines of "
-              << formatNumber(scenario.microspines.capacity_mean) << " N\n";
-    std::cout << "Choices: normalisation "
-              << choiceName(analysis::kNormalisationNames, opts.normalisation) << ", spines "
-              << choiceName(analysis::kSpineCountSourceNames, opts.spines) << ", range_over "
-              << choiceName(analysis::kNormalisationRangeNames, opts.range_over) << ", overlaps "
-              << choiceName(analysis::kOverlapModelNames, opts.overlaps) << " ("
-              << overlapFormula(opts.overlaps, opts.overlap_count)
-              << "), r = " << formatNumber(opts.instrument_range)
-              << " m, D = " << formatNumber(opts.separation)
-              << " m, d = " << formatNumber(opts.hop_rise) << " m, accounting "
-              << choiceName(analysis::kAccountingNames, opts.accounting) << "\n";
-
-    for (const auto& st : formula) {
-      std::cout << "\n== Formula fitness, " << atOnce(st.hop_at_once)
-                << (st.hop_at_once == 1   ? " (Fig. 14)"
-                    : st.hop_at_once == 2 ? " (Fig. 15)"
-                                          : "")
-                << "\n";
-      Table t({"N", "spines", "dist [m]", "time [s]", "area [m^2]", "links", "S'", "D'", "T'", "A'",
-               "L'", "fitness", "note"});
-      for (const auto& r : st.rows) {
-        t.add({std::to_string(r.robots), fmt(r.raw.spines), fmt(r.raw.distance), fmt(r.raw.time),
-               fmt(r.raw.area), fmt(r.raw.links, 3), fmt(r.normalised.spines, 3),
-               fmt(r.normalised.distance, 3), fmt(r.normalised.time, 3), fmt(r.normalised.area, 3),
-               fmt(r.normalised.links, 3), fmt(r.fitness, 3), r.feasible ? "" : r.reason});
-      }
-      t.print(std::cout);
-      std::cout << "best: N = " << bestText(st.best, st.lead);
-      if (st.ties.size() > 1) {
-        std::cout << ", tied:";
-        for (int n : st.ties) std::cout << " " << n;
-      }
-      std::cout << "\n";
-    }
-    std::cout << "(X' is X normalised to [0, 1], 1 the fittest; fitness = S' D' T' A' L')\n";
-
-    if (!o->no_sensitivity) {
-      std::cout << "\n== How the formula optimum moves (each line changes one choice)\n";
-      printSensitivity(sens, hop);
-      std::cout << "\n== The paper's optima (N = 4 one at a time, N = 6 two at once), N = 2-8\n"
-                << "With these options: N = " << paper->best_one << " and N = " << paper->best_two
-                << (paper->best_one == 4 && paper->best_two == 6 ? " (the paper's)"
-                                                                 : " (not the paper's)")
-                << ".\n"
-                << paper->matching.size() << " of " << paper->combinations
-                << " combinations of normalisation x spines x range_over x overlaps give both "
-                << "(at r = " << formatNumber(opts.instrument_range)
-                << " m, D = " << formatNumber(opts.separation) << " m):\n";
-      for (const auto& m : paper->matching) std::cout << "  " << m << "\n";
-    }
-
-    if (!o->no_measured) {
-      for (std::size_t k = 0; k < measured.size(); ++k) {
-        const auto& st = measured[k];
-        std::cout << "\n== Measured fitness, " << atOnce(st.hop_at_once) << ": time and "
-                  << "propellant from the "
-                  << (opts.climb == analysis::ClimbSource::kPlan
-                          ? "fixed-gait planner (" + std::to_string(opts.plan_rounds) +
-                                " rounds on a flat wall)"
-                          : std::string("budget"))
-                  << ", scaled to " << formatNumber(opts.mission_height, 4)
-                  << " m; P(loss) from the Monte Carlo ("
-                  << choiceName(analysis::kTradeLoadModelNames, opts.load_model) << ", "
-                  << opts.engaged_spines << " spines, grip miss " << formatNumber(opts.grip_miss)
-                  << ")\n";
-        std::vector<std::string> header = {"N", "time [s]", "propellant [kg]", "hop events"};
-        for (int f = 1; f <= st.hop_at_once; ++f) {
-          header.push_back("P(fall|" + std::to_string(f) + " miss)");
-        }
-        for (const char* h : {"P(loss)", "T'", "P'", "success'"}) header.emplace_back(h);
-        if (opts.coverage_in_measured) header.emplace_back("A'");
-        header.emplace_back("fitness");
-        header.emplace_back("note");
-        Table t(header);
-        for (const auto& r : st.rows) {
-          std::vector<std::string> row = {std::to_string(r.robots)};
-          if (r.feasible) {
-            row.insert(row.end(), {fmt(r.time), fmt(r.propellant), std::to_string(r.hop_events)});
-            for (int f = 0; f < st.hop_at_once; ++f) {
-              row.push_back(static_cast<std::size_t>(f) < r.p_fall.size() &&
-                                    std::isfinite(r.p_fall[static_cast<std::size_t>(f)])
-                                ? fmt(r.p_fall[static_cast<std::size_t>(f)], 3)
-                                : "-");
-            }
-            row.insert(row.end(), {fmt(r.p_loss, 3), fmt(r.n_time, 3), fmt(r.n_propellant, 3),
-                                   fmt(r.n_success, 3)});
-            if (opts.coverage_in_measured) row.push_back(fmt(r.n_coverage, 3));
-            row.push_back(fmt(r.fitness, 3));
-            row.emplace_back("");
-          } else {
-            for (std::size_t c = 1; c + 2 < header.size(); ++c) row.emplace_back("-");
-            row.emplace_back("0");
-            row.push_back(r.reason);
-          }
-          t.add(std::move(row));
-        }
-        t.print(std::cout, 90);
-        std::cout << "best: N = " << bestText(st.best, st.lead) << ". " << whyMeasured(st, opts)
-                  << "\n";
-      }
-      if (!o->no_sensitivity) {
-        std::cout << "\n== How the measured optimum moves (each line changes one choice; the "
-                     "climbs are reused)\n";
-        printSensitivity(msens, hop);
-      }
-    }
-    return int{kExitOk};
-  };
+  return [o, sub]() { return runTradeStudy(*o, *sub); };
 }
 
 }  // namespace cliffhop::app
