@@ -1,10 +1,7 @@
 // `cliffhop plan`: plan a climb of the formation up a cliff, every hop optimised, every stance
 // checked, and write the plan for `cliffhop simulate`.
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -14,6 +11,7 @@
 #include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/format.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace cliffhop::app {
 
@@ -262,31 +260,22 @@ Runner addPlanCommand(CLI::App& app) {
     const planner::Scenario s = resolveScenario(o->common);
     const planner::PlanRequest req = requestFrom(*o, *sub, s.plan);
 
-    const bool tty = isatty(STDERR_FILENO) != 0;
-    auto last = std::chrono::steady_clock::now();
-    const auto t0 = last;
-    auto progress = [&](double, const std::string& what) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last < std::chrono::milliseconds(tty ? 200 : 2000)) return;
-      last = now;
-      std::cerr << (tty ? "\r" : "") << "plan: " << what << (tty ? "   " : "\n") << std::flush;
-    };
+    StatusLine status("plan");
     planner::PlanResult r;
     try {
       req.validate(s.formation.robots);
       const Terrain terrain = o->terrain.empty() ? Terrain::flatWall(o->wall_spines, o->wall_height)
                                                  : Terrain::load(o->terrain, s.microspines);
       ClimbPlanner climb(s, terrain);
-      if (tty && req.planner != planner::PlannerKind::fixed_gait) {
+      if (status.tty() && req.planner != planner::PlannerKind::fixed_gait) {
         std::cerr << "plan: tabulating hops (NLopt) ...";
       }
-      r = climb.plan(req, progress);
+      r = climb.plan(req, status.callback());
     } catch (const InputError& e) {
       throw asFlag(e, *sub);
     }
-    if (tty) std::cerr << "\r" << std::string(60, ' ') << "\r";
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    status.finish();
+    const double seconds = status.seconds();
 
     const nlohmann::ordered_json pj = planner::toJson(r.plan);
     if (!o->out.empty() && r.solved()) writeTextFileAtomically(o->out, pj.dump(1) + "\n");
