@@ -61,25 +61,189 @@ nlohmann::ordered_json capacityJson(const analysis::CapacityDistribution& d) {
   return j;
 }
 
+/// The command line of `cliffhop montecarlo` (the sweep's own options are
+/// analysis::MonteCarloOptions, made from these).
+struct MonteCarloCommandOptions {
+  CommonOptions common;
+  std::string body;
+  std::string robots{"2-6"};
+  std::string failing{"1"};
+  std::string spines{"1-40"};
+  std::int64_t trials{100000};
+  std::string model{"shared"};
+  std::uint64_t seed{1};
+  int threads{0};
+  std::string capacity{"uniform"};
+  std::string grip{"isotropic"};
+  double capacity_sd{0.25};
+  std::string csv;
+};
+
+/// The scenario, on the body --body names if given.
+planner::Scenario scenarioFrom(const MonteCarloCommandOptions& o) {
+  planner::Scenario scenario = resolveScenario(o.common);
+  if (!o.body.empty()) {
+    const auto body = dynamics::findBody(o.body);
+    if (!body) {
+      throw InputError("must be one of " + dynamics::knownBodyNames() + ", got '" + o.body + "'",
+                       "--body");
+    }
+    scenario.body = *body;
+  }
+  return scenario;
+}
+
+/// The sweep: the lists of N, k and S, the trials, the seed, the threads and one spine's
+/// capacity as --capacity names it, from the scenario's microspines.
+analysis::MonteCarloOptions sweepFrom(const MonteCarloCommandOptions& o,
+                                      const planner::Scenario& scenario) {
+  analysis::MonteCarloOptions mc = analysis::monteCarloOptionsFor(scenario);
+  mc.robots = parseIntList(o.robots, "--robots", kListLimits);
+  mc.failing = parseIntList(o.failing, "--failing", kListLimits);
+  mc.spines = parseIntList(o.spines, "--spines", kListLimits);
+  mc.trials = o.trials;
+  mc.seed = o.seed;
+  mc.threads = o.threads;
+  const auto& spines = scenario.microspines;
+  if (o.capacity == "uniform") {
+    mc.capacity = analysis::CapacityDistribution::uniform(spines.capacity.lo, spines.capacity.hi);
+  } else if (o.capacity == "normal") {
+    mc.capacity = analysis::CapacityDistribution::normal(spines.capacity_mean, o.capacity_sd,
+                                                         spines.capacity.lo, spines.capacity.hi);
+  } else if (o.capacity == "fixed") {
+    mc.capacity = analysis::CapacityDistribution::fixed(spines.capacity_mean);
+  } else {
+    throw InputError("must be one of uniform, normal, fixed, got '" + o.capacity + "'",
+                     "--capacity");
+  }
+  return mc;
+}
+
+/// The load model --model names; the tether models hold their grips in --grip's directions.
+/// An error names the library's field (asOption() makes it the option's).
+std::unique_ptr<analysis::LoadModel> loadModelFrom(const MonteCarloCommandOptions& o,
+                                                   const planner::Scenario& scenario) {
+  analysis::TetherLoadOptions tether_options;
+  if (o.grip == "hooks") {
+    tether_options.grip = analysis::GripDirections::kHooks;
+  } else if (o.grip != "isotropic") {
+    throw InputError("must be isotropic or hooks, got '" + o.grip + "'", "grip");
+  }
+  return o.model == "tethered" || o.model == "dynamic"
+             ? analysis::makeTetherLoadModel(o.model, scenario, tether_options)
+             : analysis::makeLoadModel(o.model, scenario);
+}
+
+/// The library's error named by the command-line option, not the library's field.
+InputError asOption(const InputError& e) {
+  std::string key = e.key();
+  if (key.rfind("capacity.sd", 0) == 0) {
+    key = "--capacity-sd";
+  } else if (key.rfind("capacity", 0) == 0) {
+    key = "--capacity (" + key + ")";
+  } else if (key == "robot.mass_kg" || key == "body.surface_gravity_m_s2") {
+    // from the scenario: keep its key
+  } else if (!key.empty()) {
+    key = "--" + key;
+  }
+  return InputError(e.detail(), key, e.file(), e.line());
+}
+
+/// A finished sweep and the model it ran on.
+struct Sweep {
+  std::unique_ptr<analysis::LoadModel> model;
+  analysis::MonteCarloResult result;
+};
+
+Sweep runSweep(const MonteCarloCommandOptions& o, const planner::Scenario& scenario,
+               const analysis::MonteCarloOptions& mc) {
+  Sweep sweep;
+  try {
+    sweep.model = loadModelFrom(o, scenario);
+    mc.validate();
+    Progress progress("montecarlo");
+    sweep.result = analysis::runMonteCarlo(mc, *sweep.model,
+                                           [&](double f, const std::string&) { progress(f); });
+  } catch (const InputError& e) {
+    throw asOption(e);
+  }
+  return sweep;
+}
+
+void printSweepJson(const MonteCarloCommandOptions& o, const planner::Scenario& scenario,
+                    const analysis::MonteCarloOptions& mc, const Sweep& sweep) {
+  const analysis::MonteCarloResult& result = sweep.result;
+  nlohmann::ordered_json j;
+  j["model"] = result.model;
+  j["seed"] = mc.seed;
+  j["capacity_distribution"] = capacityJson(mc.capacity);
+  if (!sweep.model->pooled()) j["grip"] = o.grip;
+  j["body"] = scenario.body.name;
+  j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
+  j["robot_mass_kg"] = scenario.robot.mass;
+  j["trials"] = mc.trials;
+  j["rows"] = nlohmann::ordered_json::array();
+  for (const auto& f : result.rows) {
+    j["rows"].push_back({{"robots", f.robots},
+                         {"failing", f.failing},
+                         {"spines", f.spines},
+                         {"trials", f.trials},
+                         {"failures", f.failures},
+                         {"p_fail", f.p_fail},
+                         {"ci_low", f.ci_low},
+                         {"ci_high", f.ci_high}});
+  }
+  j["critical_spines"] = nlohmann::ordered_json::array();
+  for (const auto& c : result.critical) {
+    j["critical_spines"].push_back({{"robots", c.robots},
+                                    {"failing", c.failing},
+                                    {"spines", c.spines},
+                                    {"bracketed", c.bracketed}});
+  }
+  printJson(j);
+}
+
+void printSweepTables(const MonteCarloCommandOptions& o, const planner::Scenario& scenario,
+                      const analysis::MonteCarloOptions& mc, const Sweep& sweep) {
+  const analysis::MonteCarloResult& result = sweep.result;
+  std::cout << "P(formation falls), model " << result.model << ", " << scenario.body.name
+            << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
+            << formatNumber(scenario.robot.mass) << " kg, spine capacity " << mc.capacity.describe()
+            << (sweep.model->pooled() ? std::string() : ", grip " + o.grip) << ", " << mc.trials
+            << " trials a row, seed " << mc.seed << "\n\n";
+  Table t({"robots", "failing", "spines", "p_fail", "95% low", "95% high"});
+  for (const auto& f : result.rows) {
+    t.add({std::to_string(f.robots), std::to_string(f.failing), std::to_string(f.spines),
+           formatNumber(f.p_fail, 4), formatNumber(f.ci_low, 4), formatNumber(f.ci_high, 4)});
+  }
+  t.print(std::cout);
+  std::cout << "\nCritical spines per robot (largest S with P(fail) >= 0.5)\n\n";
+  Table c({"robots", "failing", "spines", "note"});
+  for (const auto& k : result.critical) {
+    c.add({std::to_string(k.robots), std::to_string(k.failing), std::to_string(k.spines),
+           k.bracketed ? "" : "not bracketed by the tested spine counts"});
+  }
+  c.print(std::cout);
+  if (!o.csv.empty()) std::cerr << "wrote " << o.csv << "\n";
+}
+
+int runMonteCarloCommand(const MonteCarloCommandOptions& o) {
+  const planner::Scenario scenario = scenarioFrom(o);
+  const analysis::MonteCarloOptions mc = sweepFrom(o, scenario);
+  const Sweep sweep = runSweep(o, scenario, mc);
+  if (!o.csv.empty()) writeTextFileAtomically(o.csv, csvOf(sweep.result));
+  if (o.common.json) {
+    printSweepJson(o, scenario, mc, sweep);
+  } else {
+    printSweepTables(o, scenario, mc, sweep);
+  }
+  return int{kExitOk};
+}
+
 }  // namespace
 
 Runner addMonteCarloCommand(CLI::App& app) {
-  struct Options {
-    CommonOptions common;
-    std::string body;
-    std::string robots{"2-6"};
-    std::string failing{"1"};
-    std::string spines{"1-40"};
-    std::int64_t trials{100000};
-    std::string model{"shared"};
-    std::uint64_t seed{1};
-    int threads{0};
-    std::string capacity{"uniform"};
-    std::string grip{"isotropic"};
-    double capacity_sd{0.25};
-    std::string csv;
-  };
-  auto opts = std::make_shared<Options>();
+  auto opts = std::make_shared<MonteCarloCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "montecarlo",
       "Probability that the formation falls when robots fail to grip (paper Figs. 12-13), by "
@@ -120,125 +284,7 @@ Runner addMonteCarloCommand(CLI::App& app) {
                   "is microspines.pull_off_fraction of the shear")
       ->capture_default_str();
   sub->add_option("--csv", opts->csv, "also write every row to this CSV file (atomically)");
-
-  return [opts]() {
-    planner::Scenario scenario = resolveScenario(opts->common);
-    if (!opts->body.empty()) {
-      const auto body = dynamics::findBody(opts->body);
-      if (!body) {
-        throw InputError(
-            "must be one of " + dynamics::knownBodyNames() + ", got '" + opts->body + "'",
-            "--body");
-      }
-      scenario.body = *body;
-    }
-    analysis::MonteCarloOptions mc = analysis::monteCarloOptionsFor(scenario);
-    mc.robots = parseIntList(opts->robots, "--robots", kListLimits);
-    mc.failing = parseIntList(opts->failing, "--failing", kListLimits);
-    mc.spines = parseIntList(opts->spines, "--spines", kListLimits);
-    mc.trials = opts->trials;
-    mc.seed = opts->seed;
-    mc.threads = opts->threads;
-    const auto& spines = scenario.microspines;
-    if (opts->capacity == "uniform") {
-      mc.capacity = analysis::CapacityDistribution::uniform(spines.capacity.lo, spines.capacity.hi);
-    } else if (opts->capacity == "normal") {
-      mc.capacity = analysis::CapacityDistribution::normal(spines.capacity_mean, opts->capacity_sd,
-                                                           spines.capacity.lo, spines.capacity.hi);
-    } else if (opts->capacity == "fixed") {
-      mc.capacity = analysis::CapacityDistribution::fixed(spines.capacity_mean);
-    } else {
-      throw InputError("must be one of uniform, normal, fixed, got '" + opts->capacity + "'",
-                       "--capacity");
-    }
-
-    std::unique_ptr<analysis::LoadModel> model;
-    analysis::MonteCarloResult result;
-    try {
-      analysis::TetherLoadOptions tether_options;
-      if (opts->grip == "hooks") {
-        tether_options.grip = analysis::GripDirections::kHooks;
-      } else if (opts->grip != "isotropic") {
-        throw InputError("must be isotropic or hooks, got '" + opts->grip + "'", "grip");
-      }
-      model = opts->model == "tethered" || opts->model == "dynamic"
-                  ? analysis::makeTetherLoadModel(opts->model, scenario, tether_options)
-                  : analysis::makeLoadModel(opts->model, scenario);
-      mc.validate();
-      Progress progress("montecarlo");
-      result =
-          analysis::runMonteCarlo(mc, *model, [&](double f, const std::string&) { progress(f); });
-    } catch (const InputError& e) {
-      // Name the command-line option, not the library's field.
-      std::string key = e.key();
-      if (key.rfind("capacity.sd", 0) == 0) {
-        key = "--capacity-sd";
-      } else if (key.rfind("capacity", 0) == 0) {
-        key = "--capacity (" + key + ")";
-      } else if (key == "robot.mass_kg" || key == "body.surface_gravity_m_s2") {
-        // from the scenario: keep its key
-      } else if (!key.empty()) {
-        key = "--" + key;
-      }
-      throw InputError(e.detail(), key, e.file(), e.line());
-    }
-
-    if (!opts->csv.empty()) writeTextFileAtomically(opts->csv, csvOf(result));
-
-    if (opts->common.json) {
-      nlohmann::ordered_json j;
-      j["model"] = result.model;
-      j["seed"] = mc.seed;
-      j["capacity_distribution"] = capacityJson(mc.capacity);
-      if (!model->pooled()) j["grip"] = opts->grip;
-      j["body"] = scenario.body.name;
-      j["surface_gravity_m_s2"] = scenario.body.surface_gravity;
-      j["robot_mass_kg"] = scenario.robot.mass;
-      j["trials"] = mc.trials;
-      j["rows"] = nlohmann::ordered_json::array();
-      for (const auto& f : result.rows) {
-        j["rows"].push_back({{"robots", f.robots},
-                             {"failing", f.failing},
-                             {"spines", f.spines},
-                             {"trials", f.trials},
-                             {"failures", f.failures},
-                             {"p_fail", f.p_fail},
-                             {"ci_low", f.ci_low},
-                             {"ci_high", f.ci_high}});
-      }
-      j["critical_spines"] = nlohmann::ordered_json::array();
-      for (const auto& c : result.critical) {
-        j["critical_spines"].push_back({{"robots", c.robots},
-                                        {"failing", c.failing},
-                                        {"spines", c.spines},
-                                        {"bracketed", c.bracketed}});
-      }
-      printJson(j);
-      return int{kExitOk};
-    }
-
-    std::cout << "P(formation falls), model " << result.model << ", " << scenario.body.name
-              << " (g = " << formatNumber(scenario.body.surface_gravity) << " m/s^2), robots of "
-              << formatNumber(scenario.robot.mass) << " kg, spine capacity "
-              << mc.capacity.describe()
-              << (model->pooled() ? std::string() : ", grip " + opts->grip) << ", " << mc.trials
-              << " trials a row, seed " << mc.seed << "\n\n";
-    Table t({"robots", "failing", "spines", "p_fail", "95% low", "95% high"});
-    for (const auto& f : result.rows) {
-      t.add({std::to_string(f.robots), std::to_string(f.failing), std::to_string(f.spines),
-             formatNumber(f.p_fail, 4), formatNumber(f.ci_low, 4), formatNumber(f.ci_high, 4)});
-    }
-    t.print(std::cout);
-    std::cout << "\nCritical spines per robot (largest S with P(fail) >= 0.5)\n\n";
-    Table c({"robots", "failing", "spines", "note"});
-    for (const auto& k : result.critical) {
-      c.add({std::to_string(k.robots), std::to_string(k.failing), std::to_string(k.spines),
-             k.bracketed ? "" : "not bracketed by the tested spine counts"});
-    }
-    c.print(std::cout);
-    if (!opts->csv.empty()) std::cerr << "wrote " << opts->csv << "\n";
-    return int{kExitOk};
-  };
+  return [opts]() { return runMonteCarloCommand(*opts); };
 }
 
 }  // namespace cliffhop::app
