@@ -87,10 +87,8 @@ std::string farther(double gain, double fraction) {
          (gain >= 0.0 ? " farther than" : " less far than");
 }
 
-/// The optimised gait for people: one row per hop_at_once, the choice, and why.
-void printOptimum(const planner::Scenario& s, double propellant, const analysis::GaitOptions& given,
-                  const analysis::ClimbBudget& paper_count, const analysis::GaitOptimum& opt,
-                  const analysis::GaitSearchOptions& so) {
+/// The optimiser's choice for each hop_at_once, a row each, the chosen one starred.
+void printGaitTable(const analysis::GaitOptimum& opt, const analysis::GaitSearchOptions& so) {
   std::cout << "\nOptimised gait (NLopt over hop rise and throttle for each hop-at-once, each hop "
                "at the robot's mass; every stance checked on the flat wall, "
             << formatNumber(so.wall_spines, 4) << " spines per grip"
@@ -117,18 +115,11 @@ void printOptimum(const planner::Scenario& s, double propellant, const analysis:
            margin(c.round.contingency_margin)});
   }
   t.print(std::cout);
-  if (opt.baseline_round.valid) {
-    std::cout << "The given gait's stances are valid (contingency margin "
-              << margin(opt.baseline_round.contingency_margin) << ").\n";
-  } else {
-    std::cout << "The given gait (hops of " << formatNumber(given.hop_rise, 4) << " m, "
-              << given.hop_at_once << " at a time) fails the stance checks ("
-              << opt.baseline_round.reason << "), so it is no candidate.\n";
-  }
-  if (!opt.feasible) {
-    std::cout << "No gait climbs: " << opt.reason << "\n";
-    return;
-  }
+}
+
+/// The best gait, how much farther it climbs than the given one and the paper's count, and
+/// what binds it.
+void printBestGait(const analysis::GaitOptimum& opt, const analysis::ClimbBudget& paper_count) {
   const analysis::GaitChoice& b = opt.best;
   std::cout << "Best: " << b.gait.hop_at_once << " at a time, hops of "
             << formatNumber(b.gait.hop_rise, 4) << " m at throttle "
@@ -159,7 +150,11 @@ void printOptimum(const planner::Scenario& s, double propellant, const analysis:
               << formatNumber(b.bound.rise_max_at_rest, 5) << " m ("
               << analysis::toString(b.bound.limit_at_rest) << ").\n";
   }
-  // Why: the burn-coast cost per metre and the gravity loss.
+}
+
+/// Why the best gait climbs farther: the burn-coast cost per metre and the gravity loss.
+void printWhy(const planner::Scenario& s, double propellant, const analysis::GaitOptions& given,
+              const analysis::GaitChoice& b) {
   const double m0 = s.robot.dryMass() + propellant;
   const double g = s.body.surface_gravity;
   const double thrust = s.robot.thruster.thrust_max;
@@ -186,25 +181,165 @@ void printOptimum(const planner::Scenario& s, double propellant, const analysis:
             << " times an impulsive kick:\n  a stronger engine would climb farther.\n"
                "  The time is the propellant's, (Isp g0/g) ln(m0/m_end) per group of hoppers\n"
                "  whatever the hop: only hopping more at once shortens it.\n";
-  if (b.round.contingency_margin < 1.1) {
-    std::cout << "Note: the chosen gait's contingency margin is only "
-              << margin(b.round.contingency_margin) << "; --contingency-margin asks for more.\n";
+}
+
+/// The optimised gait for people: one row per hop_at_once, the choice, and why.
+void printOptimum(const planner::Scenario& s, double propellant, const analysis::GaitOptions& given,
+                  const analysis::ClimbBudget& paper_count, const analysis::GaitOptimum& opt,
+                  const analysis::GaitSearchOptions& so) {
+  printGaitTable(opt, so);
+  if (opt.baseline_round.valid) {
+    std::cout << "The given gait's stances are valid (contingency margin "
+              << margin(opt.baseline_round.contingency_margin) << ").\n";
+  } else {
+    std::cout << "The given gait (hops of " << formatNumber(given.hop_rise, 4) << " m, "
+              << given.hop_at_once << " at a time) fails the stance checks ("
+              << opt.baseline_round.reason << "), so it is no candidate.\n";
   }
+  if (!opt.feasible) {
+    std::cout << "No gait climbs: " << opt.reason << "\n";
+    return;
+  }
+  printBestGait(opt, paper_count);
+  printWhy(s, propellant, given, opt.best);
+  if (opt.best.round.contingency_margin < 1.1) {
+    std::cout << "Note: the chosen gait's contingency margin is only "
+              << margin(opt.best.round.contingency_margin)
+              << "; --contingency-margin asks for more.\n";
+  }
+}
+
+struct BudgetOptions {
+  CommonOptions common;
+  RobotOverrides robot;
+  std::optional<double> propellant;
+  analysis::GaitOptions gait;
+  std::string accounting{"first-hop"};
+  bool no_optimise{false};
+  analysis::GaitSearchOptions search;
+};
+
+/// The given gait counted both ways, and the optimised gait unless --no-optimise.
+struct Budgets {
+  analysis::ClimbBudget first_hop;   ///< every hop at the first hop's cost (the paper's count)
+  analysis::ClimbBudget mass_aware;  ///< each hop at the robot's mass
+  analysis::GaitOptimum optimum;
+};
+
+Budgets computeBudgets(const BudgetOptions& o, const planner::Scenario& s, double propellant) {
+  analysis::GaitOptions paper = o.gait;
+  paper.accounting = analysis::PropellantAccounting::kFirstHop;
+  analysis::GaitOptions aware = o.gait;
+  aware.accounting = analysis::PropellantAccounting::kMassAware;
+  Budgets out;
+  try {
+    out.first_hop = analysis::fixedGaitBudget(s, propellant, paper);
+    out.mass_aware = analysis::fixedGaitBudget(s, propellant, aware);
+    if (!o.no_optimise) out.optimum = analysis::optimiseGait(s, propellant, o.gait, o.search);
+  } catch (const InputError& e) {
+    const std::string key = e.key() == "hop_rise_m"               ? "--hop-rise"
+                            : e.key() == "hop_at_once"            ? "--hop-at-once"
+                            : e.key() == "throttle"               ? "--throttle"
+                            : e.key() == "dwell_s"                ? "--dwell"
+                            : e.key() == "wall_spines"            ? "--wall-spines"
+                            : e.key() == "contingency_margin_min" ? "--contingency-margin"
+                                                                  : "--propellant-kg";
+    throw InputError(e.detail(), key);
+  }
+  return out;
+}
+
+/// The optimiser's part of the JSON: its search options, the optimum and every gait it tried.
+void addOptimumJson(nlohmann::ordered_json& j, const BudgetOptions& o, const Budgets& bud) {
+  const analysis::GaitOptimum& opt = bud.optimum;
+  j["given_gait_valid"] = opt.baseline_round.valid;
+  if (!opt.baseline_round.valid) j["given_gait_reason"] = opt.baseline_round.reason;
+  j["wall_spines"] = o.search.wall_spines;
+  j["dynamic_catch"] = o.search.dynamic_catch;
+  j["contingency_margin_min"] = o.search.contingency_margin_min;
+  j["optimised_feasible"] = opt.feasible;
+  if (opt.feasible) {
+    j["optimised"] = toJson(opt.best);
+    // Over the given gait counted as the optimum is (mass-aware), and over the
+    // paper's count (every hop at the first hop's cost).
+    const analysis::ClimbBudget& a = bud.first_hop;
+    j["gain_m"] = opt.gain;
+    j["gain_percent"] = 100.0 * opt.gain_fraction;
+    j["gain_over_first_hop_count_m"] = opt.best.budget.climb - a.climb;
+    j["gain_over_first_hop_count_percent"] =
+        a.climb > 0.0 ? 100.0 * (opt.best.budget.climb / a.climb - 1.0) : 0.0;
+  } else {
+    j["optimised"] = nullptr;
+    j["optimised_reason"] = opt.reason;
+  }
+  nlohmann::ordered_json all = nlohmann::ordered_json::array();
+  for (const auto& c : opt.per_gait) all.push_back(toJson(c));
+  j["optimised_per_gait"] = all;
+}
+
+void printBudgetJson(const BudgetOptions& o, const planner::Scenario& s, double propellant,
+                     const Budgets& bud) {
+  const bool mass_aware = o.accounting == "mass-aware";
+  nlohmann::ordered_json j = toJson(mass_aware ? bud.mass_aware : bud.first_hop);
+  j["accounting"] = o.accounting;
+  j["robots"] = s.formation.robots;
+  j["body"] = s.body.name;
+  j["propellant_per_robot_kg"] = propellant;
+  j["hop_rise_m"] = o.gait.hop_rise;
+  j["hop_at_once"] = o.gait.hop_at_once;
+  j["throttle"] = o.gait.throttle;
+  j["first_hop"] = toJson(bud.first_hop);
+  j["mass_aware"] = toJson(bud.mass_aware);
+  if (!o.no_optimise) addOptimumJson(j, o, bud);
+  printJson(j);
+}
+
+void printBudgetSummary(const BudgetOptions& o, const planner::Scenario& s, double propellant,
+                        const Budgets& bud) {
+  const analysis::ClimbBudget& a = bud.first_hop;
+  const analysis::ClimbBudget& b = bud.mass_aware;
+  std::cout << s.formation.robots << " robots on " << s.body.name << ", "
+            << formatNumber(propellant, 4) << " kg of propellant each, hops of "
+            << formatNumber(o.gait.hop_rise, 4) << " m, " << o.gait.hop_at_once << " at a time\n";
+  if (!a.feasible) {
+    std::cout << "  cannot climb: " << a.reason << "\n";
+  } else {
+    Table t({"accounting", "climb [m]", "time [s]", "hops/robot", "first hop [g]", "last hop [g]"});
+    for (const auto* r : {&a, &b}) {
+      t.add({r == &a ? "first hop (paper)" : "mass-aware", formatNumber(r->climb, 5),
+             formatNumber(r->time, 5), std::to_string(r->hops_per_robot),
+             formatNumber(r->first_hop_propellant * 1000.0, 4),
+             formatNumber(r->last_hop_propellant * 1000.0, 4)});
+    }
+    t.print(std::cout);
+    const double m0 = s.robot.dryMass() + propellant;
+    std::cout << "The paper counts " << formatNumber(a.first_hop_propellant * 1000.0, 3)
+              << " g for every hop; the robot burns "
+              << formatNumber(100.0 * (m0 - b.final_mass) / m0, 3)
+              << " % of its mass, so later hops cost less and it climbs "
+              << formatNumber(100.0 * (b.climb / a.climb - 1.0), 3) << " % farther.\n";
+  }
+  if (!o.no_optimise) printOptimum(s, propellant, o.gait, a, bud.optimum, o.search);
+}
+
+int runBudget(const BudgetOptions& o) {
+  planner::Scenario s = resolveScenario(o.common);
+  applyRobotOverrides(o.robot, s);
+  const double propellant = o.propellant.value_or(s.robot.propellant);
+  checkOption("--propellant-kg", propellant, Bounds::nonNegative(), "kg");
+  const Budgets bud = computeBudgets(o, s, propellant);
+  if (o.common.json) {
+    printBudgetJson(o, s, propellant, bud);
+  } else {
+    printBudgetSummary(o, s, propellant, bud);
+  }
+  return bud.first_hop.feasible ? int{kExitOk} : int{kExitInfeasible};
 }
 
 }  // namespace
 
 Runner addBudgetCommand(CLI::App& app) {
-  struct Options {
-    CommonOptions common;
-    RobotOverrides robot;
-    std::optional<double> propellant;
-    analysis::GaitOptions gait;
-    std::string accounting{"first-hop"};
-    bool no_optimise{false};
-    analysis::GaitSearchOptions search;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<BudgetOptions>();
   CLI::App* sub = app.add_subcommand(
       "budget",
       "How far the formation climbs on its propellant and how long it takes, for a fixed gait: "
@@ -241,98 +376,7 @@ Runner addBudgetCommand(CLI::App& app) {
   sub->add_flag("--dynamic-catch", o->search.dynamic_catch,
                 "optimiser: the anchors must also hold the snatch of the fall (slow: a minute "
                 "or two)");
-
-  return [o]() {
-    planner::Scenario s = resolveScenario(o->common);
-    applyRobotOverrides(o->robot, s);
-    const double propellant = o->propellant.value_or(s.robot.propellant);
-    checkOption("--propellant-kg", propellant, Bounds::nonNegative(), "kg");
-    analysis::GaitOptions paper = o->gait;
-    paper.accounting = analysis::PropellantAccounting::kFirstHop;
-    analysis::GaitOptions aware = o->gait;
-    aware.accounting = analysis::PropellantAccounting::kMassAware;
-    analysis::ClimbBudget a, b;
-    analysis::GaitOptimum opt;
-    try {
-      a = analysis::fixedGaitBudget(s, propellant, paper);
-      b = analysis::fixedGaitBudget(s, propellant, aware);
-      if (!o->no_optimise) opt = analysis::optimiseGait(s, propellant, o->gait, o->search);
-    } catch (const InputError& e) {
-      const std::string key = e.key() == "hop_rise_m"               ? "--hop-rise"
-                              : e.key() == "hop_at_once"            ? "--hop-at-once"
-                              : e.key() == "throttle"               ? "--throttle"
-                              : e.key() == "dwell_s"                ? "--dwell"
-                              : e.key() == "wall_spines"            ? "--wall-spines"
-                              : e.key() == "contingency_margin_min" ? "--contingency-margin"
-                                                                    : "--propellant-kg";
-      throw InputError(e.detail(), key);
-    }
-    const bool mass_aware = o->accounting == "mass-aware";
-    const analysis::ClimbBudget& head = mass_aware ? b : a;
-    if (o->common.json) {
-      nlohmann::ordered_json j = toJson(head);
-      j["accounting"] = o->accounting;
-      j["robots"] = s.formation.robots;
-      j["body"] = s.body.name;
-      j["propellant_per_robot_kg"] = propellant;
-      j["hop_rise_m"] = o->gait.hop_rise;
-      j["hop_at_once"] = o->gait.hop_at_once;
-      j["throttle"] = o->gait.throttle;
-      j["first_hop"] = toJson(a);
-      j["mass_aware"] = toJson(b);
-      if (!o->no_optimise) {
-        j["given_gait_valid"] = opt.baseline_round.valid;
-        if (!opt.baseline_round.valid) j["given_gait_reason"] = opt.baseline_round.reason;
-        j["wall_spines"] = o->search.wall_spines;
-        j["dynamic_catch"] = o->search.dynamic_catch;
-        j["contingency_margin_min"] = o->search.contingency_margin_min;
-        j["optimised_feasible"] = opt.feasible;
-        if (opt.feasible) {
-          j["optimised"] = toJson(opt.best);
-          // Over the given gait counted as the optimum is (mass-aware), and over the
-          // paper's count (every hop at the first hop's cost).
-          j["gain_m"] = opt.gain;
-          j["gain_percent"] = 100.0 * opt.gain_fraction;
-          j["gain_over_first_hop_count_m"] = opt.best.budget.climb - a.climb;
-          j["gain_over_first_hop_count_percent"] =
-              a.climb > 0.0 ? 100.0 * (opt.best.budget.climb / a.climb - 1.0) : 0.0;
-        } else {
-          j["optimised"] = nullptr;
-          j["optimised_reason"] = opt.reason;
-        }
-        nlohmann::ordered_json all = nlohmann::ordered_json::array();
-        for (const auto& c : opt.per_gait) all.push_back(toJson(c));
-        j["optimised_per_gait"] = all;
-      }
-      printJson(j);
-    } else {
-      std::cout << s.formation.robots << " robots on " << s.body.name << ", "
-                << formatNumber(propellant, 4) << " kg of propellant each, hops of "
-                << formatNumber(o->gait.hop_rise, 4) << " m, " << o->gait.hop_at_once
-                << " at a time\n";
-      if (!a.feasible) {
-        std::cout << "  cannot climb: " << a.reason << "\n";
-      } else {
-        Table t(
-            {"accounting", "climb [m]", "time [s]", "hops/robot", "first hop [g]", "last hop [g]"});
-        for (const auto* r : {&a, &b}) {
-          t.add({r == &a ? "first hop (paper)" : "mass-aware", formatNumber(r->climb, 5),
-                 formatNumber(r->time, 5), std::to_string(r->hops_per_robot),
-                 formatNumber(r->first_hop_propellant * 1000.0, 4),
-                 formatNumber(r->last_hop_propellant * 1000.0, 4)});
-        }
-        t.print(std::cout);
-        const double m0 = s.robot.dryMass() + propellant;
-        std::cout << "The paper counts " << formatNumber(a.first_hop_propellant * 1000.0, 3)
-                  << " g for every hop; the robot burns "
-                  << formatNumber(100.0 * (m0 - b.final_mass) / m0, 3)
-                  << " % of its mass, so later hops cost less and it climbs "
-                  << formatNumber(100.0 * (b.climb / a.climb - 1.0), 3) << " % farther.\n";
-      }
-      if (!o->no_optimise) printOptimum(s, propellant, o->gait, a, opt, o->search);
-    }
-    return a.feasible ? int{kExitOk} : int{kExitInfeasible};
-  };
+  return [o]() { return runBudget(*o); };
 }
 
 }  // namespace cliffhop::app
