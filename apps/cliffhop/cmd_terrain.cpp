@@ -126,33 +126,46 @@ void report(const terrain::Terrain& t, const std::string& out, bool json, double
             << formatNumber(seconds, 3) << " s)\n";
 }
 
-}  // namespace
+struct TerrainOptions {
+  CommonOptions common;
+  terrain::CliffParams cliff;
+  terrain::ImportParams import;
+  std::string out;
+  std::string cloud;
+  std::string info_file;
+};
 
-Runner addTerrainCommand(CLI::App& app) {
-  struct Options {
-    CommonOptions common;
-    terrain::CliffParams cliff;
-    terrain::ImportParams import;
-    std::string out;
-    std::string cloud;
-    std::string info_file;
-  };
-  auto opts = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand(
-      "terrain",
-      "Cliffs as OctoMap octrees (.bt, .ot) with grip sites rated by the microspine model, "
-      "saved in a .sites file beside the octree: generate a fractal cliff, import a scan, or "
-      "summarise a terrain.");
-  sub->require_subcommand(1);
+/// The fields of a cliff's parameters, as the options of `terrain generate`.
+const std::map<std::string, std::string> kGenerateOptions{
+    {"width_m", "--width"},
+    {"height_m", "--height"},
+    {"resolution_m", "--resolution"},
+    {"seed", "--seed"},
+    {"slope_deg", "--slope-deg"},
+    {"relief_m", "--relief"},
+    {"ledges_per_1000m2", "--ledges"},
+    {"overhangs_per_1000m2", "--overhangs"},
+    {"slabs_per_1000m2", "--slabs"},
+    {"cracks_per_1000m2", "--cracks"},
+    {"sites.spacing_m", "--site-spacing"},
+    {"sites.min_holding_force_n", "--min-force"},
+    {"sites.rating_spines", "--rating-spines"}};
 
-  CLI::App* gen = sub->add_subcommand(
+/// The fields of an import's parameters, as the options of `terrain import`.
+const std::map<std::string, std::string> kImportOptions{
+    {"resolution_m", "--resolution"},
+    {"sites.spacing_m", "--site-spacing"},
+    {"micro.roughness_m", "--roughness"},
+    {"sites.min_holding_force_n", "--min-force"}};
+
+CLI::App* addGenerateCommand(CLI::App& sub, TerrainOptions& o) {
+  CLI::App* gen = sub.add_subcommand(
       "generate",
       "Generate a cliff (wall frame: x along the wall, z up, y out of the wall) with macro "
       "relief, ledges, overhangs, smooth slabs, cracks and patches of differing micro-roughness");
-  addCommonOptions(*gen, opts->common);
-  auto& c = opts->cliff;
-  gen->add_option("--out", opts->out, "octree file to write, .bt or .ot (and its .sites)")
-      ->required();
+  addCommonOptions(*gen, o.common);
+  auto& c = o.cliff;
+  gen->add_option("--out", o.out, "octree file to write, .bt or .ot (and its .sites)")->required();
   gen->add_option("--width", c.width_m, "extent along the wall [m]")->capture_default_str();
   gen->add_option("--height", c.height_m, "extent up the wall [m]")->capture_default_str();
   gen->add_option("--resolution", c.resolution_m, "voxel size [m]")->capture_default_str();
@@ -175,16 +188,18 @@ Runner addTerrainCommand(CLI::App& app) {
   gen->add_option("--rating-spines", c.sites.rating_spines,
                   "spine drags simulated per region-class rating (0: the skin's count)")
       ->capture_default_str();
+  return gen;
+}
 
-  CLI::App* imp = sub->add_subcommand(
+CLI::App* addImportCommand(CLI::App& sub, TerrainOptions& o) {
+  CLI::App* imp = sub.add_subcommand(
       "import",
       "Make a terrain from a point cloud (.xyz text, .ply ascii or binary little-endian) given "
       "in the wall frame: voxels, height field, grip sites with PCA normals");
-  addCommonOptions(*imp, opts->common);
-  imp->add_option("cloud", opts->cloud, "point cloud file")->required();
-  imp->add_option("--out", opts->out, "octree file to write, .bt or .ot (and its .sites)")
-      ->required();
-  auto& ip = opts->import;
+  addCommonOptions(*imp, o.common);
+  imp->add_option("cloud", o.cloud, "point cloud file")->required();
+  imp->add_option("--out", o.out, "octree file to write, .bt or .ot (and its .sites)")->required();
+  auto& ip = o.import;
   imp->add_option("--resolution", ip.resolution, "voxel size [m]")->capture_default_str();
   imp->add_option("--site-spacing", ip.sites.spacing, "distance between grip sites [m]")
       ->capture_default_str();
@@ -194,78 +209,82 @@ Runner addTerrainCommand(CLI::App& app) {
   imp->add_option("--min-force", ip.sites.min_holding_force,
                   "least design capacity of a usable site [N]")
       ->capture_default_str();
+  return imp;
+}
 
-  CLI::App* info = sub->add_subcommand(
+CLI::App* addInfoCommand(CLI::App& sub, TerrainOptions& o) {
+  CLI::App* info = sub.add_subcommand(
       "info",
       "Summarise an octree (.bt or .ot) and its grip sites: bounds, voxels, sites, holding "
       "forces, memory. Without a .sites file the sites are derived from the voxels.");
-  addCommonOptions(*info, opts->common);
-  info->add_option("file", opts->info_file, "octree file, .bt or .ot")->required();
+  addCommonOptions(*info, o.common);
+  info->add_option("file", o.info_file, "octree file, .bt or .ot")->required();
+  return info;
+}
+
+terrain::Terrain generate(const TerrainOptions& o, const planner::Scenario& scenario) {
+  try {
+    o.cliff.validate();
+    Progress progress("terrain generate");
+    return terrain::generateCliff(o.cliff, scenario.microspines,
+                                  [&](double f, const std::string&) { progress(f); });
+  } catch (const InputError& e) {
+    throw asOption(e, kGenerateOptions);
+  }
+}
+
+terrain::Terrain importCloud(const TerrainOptions& o, const planner::Scenario& scenario) {
+  try {
+    o.import.validate();
+    Progress progress("terrain import");
+    return terrain::importPointCloud(o.cloud, o.import, scenario.microspines,
+                                     [&](double f, const std::string&) { progress(f); });
+  } catch (const InputError& e) {
+    throw asOption(e, kImportOptions);
+  }
+}
+
+/// Save a generated or imported terrain with its sites, then summarise it.
+int saveAndReport(const terrain::Terrain& t, const TerrainOptions& o, Clock::time_point start) {
+  t.save(o.out);
+  report(t, o.out, o.common.json, std::chrono::duration<double>(Clock::now() - start).count());
+  return int{kExitOk};
+}
+
+int printTerrainInfo(const TerrainOptions& o, const planner::Scenario& scenario) {
+  const std::string sites = terrain::siteFilePath(o.info_file).string();
+  std::error_code ec;
+  const bool has_sites = std::filesystem::exists(sites, ec);
+  terrain::SiteParams sp;
+  const terrain::Terrain t = terrain::Terrain::load(o.info_file, scenario.microspines, sp);
+  if (o.common.json) {
+    printJson(infoJson(t, o.info_file, has_sites ? sites : ""));
+  } else {
+    printInfo(t, o.info_file, has_sites ? sites : "");
+  }
+  return int{kExitOk};
+}
+
+}  // namespace
+
+Runner addTerrainCommand(CLI::App& app) {
+  auto opts = std::make_shared<TerrainOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "terrain",
+      "Cliffs as OctoMap octrees (.bt, .ot) with grip sites rated by the microspine model, "
+      "saved in a .sites file beside the octree: generate a fractal cliff, import a scan, or "
+      "summarise a terrain.");
+  sub->require_subcommand(1);
+  CLI::App* gen = addGenerateCommand(*sub, *opts);
+  CLI::App* imp = addImportCommand(*sub, *opts);
+  CLI::App* info = addInfoCommand(*sub, *opts);
 
   return [opts, gen, imp, info]() {
     const planner::Scenario scenario = resolveScenario(opts->common);
     const auto start = Clock::now();
-    const auto seconds = [&] {
-      return std::chrono::duration<double>(Clock::now() - start).count();
-    };
-    if (gen->parsed()) {
-      const std::map<std::string, std::string> names{{"width_m", "--width"},
-                                                     {"height_m", "--height"},
-                                                     {"resolution_m", "--resolution"},
-                                                     {"seed", "--seed"},
-                                                     {"slope_deg", "--slope-deg"},
-                                                     {"relief_m", "--relief"},
-                                                     {"ledges_per_1000m2", "--ledges"},
-                                                     {"overhangs_per_1000m2", "--overhangs"},
-                                                     {"slabs_per_1000m2", "--slabs"},
-                                                     {"cracks_per_1000m2", "--cracks"},
-                                                     {"sites.spacing_m", "--site-spacing"},
-                                                     {"sites.min_holding_force_n", "--min-force"},
-                                                     {"sites.rating_spines", "--rating-spines"}};
-      terrain::Terrain t;
-      try {
-        opts->cliff.validate();
-        Progress progress("terrain generate");
-        t = terrain::generateCliff(opts->cliff, scenario.microspines,
-                                   [&](double f, const std::string&) { progress(f); });
-      } catch (const InputError& e) {
-        throw asOption(e, names);
-      }
-      t.save(opts->out);
-      report(t, opts->out, opts->common.json, seconds());
-      return int{kExitOk};
-    }
-    if (imp->parsed()) {
-      const std::map<std::string, std::string> names{{"resolution_m", "--resolution"},
-                                                     {"sites.spacing_m", "--site-spacing"},
-                                                     {"micro.roughness_m", "--roughness"},
-                                                     {"sites.min_holding_force_n", "--min-force"}};
-      terrain::Terrain t;
-      try {
-        opts->import.validate();
-        Progress progress("terrain import");
-        t = terrain::importPointCloud(opts->cloud, opts->import, scenario.microspines,
-                                      [&](double f, const std::string&) { progress(f); });
-      } catch (const InputError& e) {
-        throw asOption(e, names);
-      }
-      t.save(opts->out);
-      report(t, opts->out, opts->common.json, seconds());
-      return int{kExitOk};
-    }
-    if (info->parsed()) {
-      const std::string sites = terrain::siteFilePath(opts->info_file).string();
-      std::error_code ec;
-      const bool has_sites = std::filesystem::exists(sites, ec);
-      terrain::SiteParams sp;
-      const terrain::Terrain t = terrain::Terrain::load(opts->info_file, scenario.microspines, sp);
-      if (opts->common.json) {
-        printJson(infoJson(t, opts->info_file, has_sites ? sites : ""));
-      } else {
-        printInfo(t, opts->info_file, has_sites ? sites : "");
-      }
-      return int{kExitOk};
-    }
+    if (gen->parsed()) return saveAndReport(generate(*opts, scenario), *opts, start);
+    if (imp->parsed()) return saveAndReport(importCloud(*opts, scenario), *opts, start);
+    if (info->parsed()) return printTerrainInfo(*opts, scenario);
     return int{kExitInternal};
   };
 }
