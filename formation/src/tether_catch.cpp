@@ -238,6 +238,167 @@ double goldenSectionMax(F&& f, double a, double b) {
   return 0.5 * (a + b);
 }
 
+/// An anchor's load as CatchOptions::unit_grip measures it: its utilisation times its shear.
+double anchorLoad(const GripCapacity& grip, const Eigen::Vector3d& wall) {
+  return grip.utilisation(wall) * grip.shear;
+}
+
+/// The result before the catch is flown: the per-robot and per-tether arrays zeroed, and each
+/// anchor's load in the equilibrium \p settled the catch settles to.
+CatchResult startResult(const TetherNetwork& net, RobotMask falling, const StaticsSolution& settled,
+                        const GripCapacity& grip) {
+  CatchResult out;
+  out.falling = falling;
+  const auto nr = static_cast<std::size_t>(net.robots());
+  out.peak_load.assign(nr, 0.0);
+  out.peak_time.assign(nr, 0.0);
+  out.peak_wall_force.assign(nr, Eigen::Vector3d::Zero());
+  out.static_load.assign(nr, 0.0);
+  out.peak_tension.assign(net.edges().size(), 0.0);
+  for (int r = 0; r < net.robots(); ++r) {
+    if (!contains(falling, r)) {
+      out.static_load[static_cast<std::size_t>(r)] =
+          anchorLoad(grip, settled.wall_forces[static_cast<std::size_t>(r)]);
+    }
+  }
+  return out;
+}
+
+/// The peaks of a catch: every tether's largest tension and every anchor's largest load over
+/// kSamplesPerStep samples of each step's dense output, then each anchor's refined by a
+/// golden-section search on the step of its largest sample. Counts the steps too.
+class PeakTracker {
+ public:
+  PeakTracker(CatchSystem& sys, const GripCapacity& grip, CatchResult& out)
+      : sys_(sys), grip_(grip), out_(out), peaks_(sys.anchors().size()), xs_(sys.size()) {}
+
+  /// The state \p x at time \p t, in \p step (null at the start) within [lo, hi] of it.
+  void sample(double t, const State& x, const Dense* step, double lo, double hi) {
+    sys_.loads(x, wall_, tensions_);
+    for (std::size_t e = 0; e < tensions_.size(); ++e) {
+      out_.peak_tension[e] = std::max(out_.peak_tension[e], tensions_[e]);
+    }
+    for (std::size_t j = 0; j < peaks_.size(); ++j) {
+      const double load = anchorLoad(grip_, wall_[j]);
+      AnchorPeak& pk = peaks_[j];
+      if (load > pk.load) {
+        pk.load = load;
+        pk.time = t;
+        pk.wall = wall_[j];
+        pk.pending = step != nullptr;
+        pk.lo = lo;
+        pk.hi = hi;
+        if (!step) pk.step.reset();
+      }
+    }
+  }
+
+  /// An accepted step of the integrator.
+  void observe(const Dense& step) {
+    const double t0 = step.tStart();
+    ++out_.steps;
+    // A sliver of a step (next to an event) holds nothing new, and its times are not resolved
+    // to the dense output's precision (t / h near 1 / epsilon): skip it.
+    if (std::abs(step.tEnd() - t0) <= 1e-6 * std::max(1.0, std::abs(t0))) return;
+    const double dt = (step.tEnd() - t0) / kSamplesPerStep;
+    for (int j = 1; j <= kSamplesPerStep; ++j) {
+      const double t = j == kSamplesPerStep ? step.tEnd() : t0 + j * dt;
+      step.evaluate(t, xs_);
+      sample(t, xs_, &step, t0 + (j - 1) * dt, j == kSamplesPerStep ? t : t + dt);
+    }
+    for (auto& pk : peaks_) {
+      if (pk.pending) pk.step = step;  // one copy a step, reusing the storage
+      pk.pending = false;
+    }
+  }
+
+  /// Refine each anchor's peak on the dense output of its step and write the peaks into the
+  /// result. The refinement unpacks its own states into the system: unpack the final state
+  /// again afterwards.
+  void finish() {
+    const std::vector<int>& anchors = sys_.anchors();
+    for (std::size_t j = 0; j < anchors.size(); ++j) {
+      AnchorPeak& pk = peaks_[j];
+      if (pk.step) refine(j);
+      const auto r = static_cast<std::size_t>(anchors[j]);
+      out_.peak_load[r] = pk.load;
+      out_.peak_time[r] = pk.time;
+      out_.peak_wall_force[r] = pk.wall;
+    }
+  }
+
+ private:
+  void refine(std::size_t j) {
+    AnchorPeak& pk = peaks_[j];
+    const Dense& step = *pk.step;
+    auto f = [&](double tt) {
+      step.evaluate(tt, xs_);
+      sys_.loads(xs_, wall_, tensions_);
+      return anchorLoad(grip_, wall_[j]);
+    };
+    const double tm =
+        goldenSectionMax(f, std::max(step.tStart(), pk.lo), std::min(step.tEnd(), pk.hi));
+    const double fm = f(tm);
+    if (fm > pk.load) {
+      pk.load = fm;
+      pk.time = tm;
+      pk.wall = wall_[j];
+    }
+  }
+
+  CatchSystem& sys_;
+  const GripCapacity& grip_;
+  CatchResult& out_;
+  std::vector<AnchorPeak> peaks_;  // in sys_.anchors() order
+  std::vector<Eigen::Vector3d> wall_;
+  std::vector<double> tensions_;
+  State xs_;  // scratch state of the samples
+};
+
+/// Fly the catch to \p t_end, restarting at every switch of a tether's force law, until a
+/// tether reaches its stop or the integration fails; \p peaks sees every step. Sets the
+/// status, segments, taut time and duration of \p out and returns the final state.
+State integrateCatch(CatchSystem& sys, const TetherParams& p, const CatchOptions& options,
+                     double t_end, PeakTracker& peaks, CatchResult& out) {
+  std::vector<dynamics::Event<State>> events;
+  std::vector<CatchEvent> kinds;
+  addTetherEvents(sys, p, events, kinds);
+  auto observer = [&peaks](const Dense& step) { peaks.observe(step); };
+  auto rhs = [&sys](double, const State& x, State& dx) { sys.rhs(x, dx); };
+
+  dynamics::Dopri5<State> dopri(options.integrator);
+  double t = 0.0;
+  State x = sys.initialState();
+  peaks.sample(0.0, x, nullptr, 0.0, 0.0);
+  out.status = CatchStatus::kCaught;
+  while (t < t_end) {
+    if (out.segments >= options.max_segments) {
+      out.status = CatchStatus::kIntegrationFailed;
+      break;
+    }
+    ++out.segments;
+    auto res = dopri.integrate(rhs, t, x, t_end, std::span<const dynamics::Event<State>>(events),
+                               observer);
+    t = res.t;
+    x = res.x;
+    if (res.status == dynamics::IntegrationStatus::kEvent) {
+      const CatchEvent kind = kinds[res.events.back().index];
+      if (kind == CatchEvent::kStop) {
+        out.status = CatchStatus::kTetherAtStop;
+        break;
+      }
+      if (kind == CatchEvent::kTaut && std::isnan(out.taut_time)) out.taut_time = t;
+      continue;
+    }
+    if (res.status != dynamics::IntegrationStatus::kReachedEnd) {
+      out.status = CatchStatus::kIntegrationFailed;
+    }
+    break;
+  }
+  out.duration = t;
+  return x;
+}
+
 }  // namespace
 
 void CatchOptions::validate() const {
@@ -287,138 +448,21 @@ CatchResult simulateCatch(const TetherNetwork& net, RobotMask falling, double ro
   const StaticsSolution stance = solveStatics(net, allRobots(robots), robot_mass, gravity);
   const StaticsSolution settled =
       solveStatics(net, allRobots(robots) & ~falling, robot_mass, gravity);
-  const GripCapacity& grip = options.unit_grip;
-  auto measure = [&](const Eigen::Vector3d& wall) { return grip.utilisation(wall) * grip.shear; };
-
-  CatchResult out;
-  out.falling = falling;
-  const auto nr = static_cast<std::size_t>(robots);
-  out.peak_load.assign(nr, 0.0);
-  out.peak_time.assign(nr, 0.0);
-  out.peak_wall_force.assign(nr, Eigen::Vector3d::Zero());
-  out.static_load.assign(nr, 0.0);
-  out.peak_tension.assign(net.edges().size(), 0.0);
-  for (int r = 0; r < robots; ++r) {
-    if (!contains(falling, r)) {
-      out.static_load[static_cast<std::size_t>(r)] =
-          measure(settled.wall_forces[static_cast<std::size_t>(r)]);
-    }
-  }
+  CatchResult out = startResult(net, falling, settled, options.unit_grip);
   if ((allRobots(robots) & ~falling) == 0) {
     out.status = CatchStatus::kNoAnchors;
     out.final_nodes = stance.nodes;
     return out;
   }
 
-  const TetherParams& p = net.params();
   CatchSystem sys(net, falling, robot_mass, gravity, options.hub_mass_fraction * robot_mass,
                   stance.nodes);
   const double t_end = options.duration > 0.0
                            ? options.duration
                            : defaultCatchDuration(net, sys.size(), robot_mass, gravity);
-
-  std::vector<dynamics::Event<State>> events;
-  std::vector<CatchEvent> kinds;
-  addTetherEvents(sys, p, events, kinds);
-
-  // Peaks over the samples of every step.
-  const std::vector<int>& anchors = sys.anchors();
-  std::vector<AnchorPeak> peaks(anchors.size());
-  std::vector<Eigen::Vector3d> wall;
-  std::vector<double> tensions;
-  State xs(sys.size());
-  auto sample = [&](double t, const State& x, const Dense* step, double lo, double hi) {
-    sys.loads(x, wall, tensions);
-    for (std::size_t e = 0; e < tensions.size(); ++e) {
-      out.peak_tension[e] = std::max(out.peak_tension[e], tensions[e]);
-    }
-    for (std::size_t j = 0; j < anchors.size(); ++j) {
-      const double load = measure(wall[j]);
-      if (load > peaks[j].load) {
-        peaks[j].load = load;
-        peaks[j].time = t;
-        peaks[j].wall = wall[j];
-        peaks[j].pending = step != nullptr;
-        peaks[j].lo = lo;
-        peaks[j].hi = hi;
-        if (!step) peaks[j].step.reset();
-      }
-    }
-  };
-  auto observer = [&](const Dense& step) {
-    const double t0 = step.tStart();
-    ++out.steps;
-    // A sliver of a step (next to an event) holds nothing new, and its times are not resolved
-    // to the dense output's precision (t / h near 1 / epsilon): skip it.
-    if (std::abs(step.tEnd() - t0) <= 1e-6 * std::max(1.0, std::abs(t0))) return;
-    const double dt = (step.tEnd() - t0) / kSamplesPerStep;
-    for (int j = 1; j <= kSamplesPerStep; ++j) {
-      const double t = j == kSamplesPerStep ? step.tEnd() : t0 + j * dt;
-      step.evaluate(t, xs);
-      sample(t, xs, &step, t0 + (j - 1) * dt, j == kSamplesPerStep ? t : t + dt);
-    }
-    for (auto& pk : peaks) {
-      if (pk.pending) pk.step = step;  // one copy a step, reusing the storage
-      pk.pending = false;
-    }
-  };
-  auto rhs = [&sys](double, const State& x, State& dx) { sys.rhs(x, dx); };
-
-  dynamics::Dopri5<State> dopri(options.integrator);
-  double t = 0.0;
-  State x = sys.initialState();
-  sample(0.0, x, nullptr, 0.0, 0.0);
-  out.status = CatchStatus::kCaught;
-  while (t < t_end) {
-    if (out.segments >= options.max_segments) {
-      out.status = CatchStatus::kIntegrationFailed;
-      break;
-    }
-    ++out.segments;
-    auto res = dopri.integrate(rhs, t, x, t_end, std::span<const dynamics::Event<State>>(events),
-                               observer);
-    t = res.t;
-    x = res.x;
-    if (res.status == dynamics::IntegrationStatus::kEvent) {
-      const CatchEvent kind = kinds[res.events.back().index];
-      if (kind == CatchEvent::kStop) {
-        out.status = CatchStatus::kTetherAtStop;
-        break;
-      }
-      if (kind == CatchEvent::kTaut && std::isnan(out.taut_time)) out.taut_time = t;
-      continue;
-    }
-    if (res.status != dynamics::IntegrationStatus::kReachedEnd) {
-      out.status = CatchStatus::kIntegrationFailed;
-    }
-    break;
-  }
-  out.duration = t;
-
-  // Refine each anchor's peak on the dense output of its step (golden section).
-  for (std::size_t j = 0; j < anchors.size(); ++j) {
-    AnchorPeak& pk = peaks[j];
-    if (pk.step) {
-      const Dense& step = *pk.step;
-      auto f = [&](double tt) {
-        step.evaluate(tt, xs);
-        sys.loads(xs, wall, tensions);
-        return measure(wall[j]);
-      };
-      const double tm =
-          goldenSectionMax(f, std::max(step.tStart(), pk.lo), std::min(step.tEnd(), pk.hi));
-      const double fm = f(tm);
-      if (fm > pk.load) {
-        pk.load = fm;
-        pk.time = tm;
-        pk.wall = wall[j];
-      }
-    }
-    const auto r = static_cast<std::size_t>(anchors[j]);
-    out.peak_load[r] = pk.load;
-    out.peak_time[r] = pk.time;
-    out.peak_wall_force[r] = pk.wall;
-  }
+  PeakTracker peaks(sys, options.unit_grip, out);
+  const State x = integrateCatch(sys, net.params(), options, t_end, peaks, out);
+  peaks.finish();
   sys.unpack(x);
   out.final_nodes = sys.nodes();
   return out;
