@@ -482,13 +482,70 @@ std::vector<formation::RobotMask> failingSets(int robots, int failing) {
 
 // ---- the run -------------------------------------------------------------------------------
 
-MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel& model,
-                               const ProgressFn& progress) {
-  const MonteCarloOptions o = options.normalized();
-  const bool pooled = model.pooled();
+namespace {
 
-  // Loads, once per failing set, before any thread starts.
-  std::map<int, std::vector<std::vector<double>>> tables;  // per N, per mask (per anchor)
+/// A row's requirement \p load [N] for the pooled uniform kernel: in units of the sum of
+/// \p draws doubles in [1, 2), since the sum of draws capacities is
+/// lo * draws + (hi - lo) * (that sum - draws).
+double pooledThreshold(const CapacityDistribution& capacity, double load, double draws) {
+  const double width = capacity.hi - capacity.lo;
+  return width > 0.0 ? (load - capacity.lo * draws) / width + draws
+                     : (load > capacity.lo * draws ? std::numeric_limits<double>::infinity()
+                                                   : -std::numeric_limits<double>::infinity());
+}
+
+/// The pooled requirement of each failing set of \p sets, N = \p n.
+std::vector<double> pooledLoads(const LoadModel& model, int n,
+                                const std::vector<formation::RobotMask>& sets) {
+  std::vector<double> pooled_load;
+  for (formation::RobotMask f : sets) {
+    const auto loads = model.anchorLoads(n, f);
+    checkLoads(loads, 1, model, n, f);
+    pooled_load.push_back(loads.front());
+  }
+  return pooled_load;
+}
+
+/// Fills \p table (per failing mask, the loads per anchor, N = \p n) for every mask the
+/// cascade after k = \p failing failures can reach, those with at least k robots failed and at
+/// least one anchored; masks already filled are kept.
+void fillLoadTable(std::vector<std::vector<double>>& table, const LoadModel& model, int n,
+                   int failing) {
+  if (table.empty()) table.resize(std::size_t{1} << n);
+  for (formation::RobotMask m = 1; m + 1 < (formation::RobotMask{1} << n); ++m) {
+    const int failed = std::popcount(m);
+    if (failed < failing || !table[m].empty()) continue;
+    table[m] = model.anchorLoads(n, m);
+    checkLoads(table[m], static_cast<std::size_t>(n - failed), model, n, m);
+  }
+}
+
+RowPlan rowPlan(const MonteCarloOptions& o, int n, int k, int s,
+                const std::vector<formation::RobotMask>& sets,
+                const std::vector<double>& pooled_load) {
+  RowPlan p;
+  p.robots = n;
+  p.failing = k;
+  p.spines = s;
+  p.trials = o.trials;
+  p.stream = (static_cast<std::uint64_t>(n) << 48) ^ (static_cast<std::uint64_t>(k) << 32) ^
+             static_cast<std::uint64_t>(s);
+  p.blocks = (o.trials + kMonteCarloBlockTrials - 1) / kMonteCarloBlockTrials;
+  p.sets = sets;
+  p.pooled_load = pooled_load;
+  const double draws = static_cast<double>((n - k) * s);
+  for (double w : pooled_load) p.pooled_u.push_back(pooledThreshold(o.capacity, w, draws));
+  return p;
+}
+
+/// The loads of every failing set, per N and mask for a per-anchor model.
+using LoadTables = std::map<int, std::vector<std::vector<double>>>;
+
+/// The rows of the sweep in (N, k, S) order, their loads computed once per failing set before
+/// any thread starts; a per-anchor row points into \p tables.
+std::vector<RowPlan> planRows(const MonteCarloOptions& o, const LoadModel& model,
+                              LoadTables& tables) {
+  const bool pooled = model.pooled();
   std::vector<RowPlan> plans;
   for (int n : o.robots) {
     for (int k : o.failing) {
@@ -496,57 +553,29 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
       const std::vector<formation::RobotMask> sets = failingSets(n, k);
       std::vector<double> pooled_load;
       if (pooled) {
-        for (formation::RobotMask f : sets) {
-          const auto loads = model.anchorLoads(n, f);
-          checkLoads(loads, 1, model, n, f);
-          pooled_load.push_back(loads.front());
-        }
+        pooled_load = pooledLoads(model, n, sets);
       } else {
-        auto& table = tables[n];
-        if (table.empty()) table.resize(std::size_t{1} << n);
-        for (formation::RobotMask m = 1; m + 1 < (formation::RobotMask{1} << n); ++m) {
-          const int failed = std::popcount(m);
-          if (failed < k || !table[m].empty()) continue;
-          table[m] = model.anchorLoads(n, m);
-          checkLoads(table[m], static_cast<std::size_t>(n - failed), model, n, m);
-        }
+        fillLoadTable(tables[n], model, n, k);
       }
-      for (int s : o.spines) {
-        RowPlan p;
-        p.robots = n;
-        p.failing = k;
-        p.spines = s;
-        p.trials = o.trials;
-        p.stream = (static_cast<std::uint64_t>(n) << 48) ^ (static_cast<std::uint64_t>(k) << 32) ^
-                   static_cast<std::uint64_t>(s);
-        p.blocks = (o.trials + kMonteCarloBlockTrials - 1) / kMonteCarloBlockTrials;
-        p.sets = sets;
-        p.pooled_load = pooled_load;
-        const double draws = static_cast<double>((n - k) * s);
-        for (double w : pooled_load) {
-          // sum of draws capacities = lo*draws + (hi - lo) * (sum of [1,2) doubles - draws)
-          const double width = o.capacity.hi - o.capacity.lo;
-          p.pooled_u.push_back(width > 0.0 ? (w - o.capacity.lo * draws) / width + draws
-                                           : (w > o.capacity.lo * draws
-                                                  ? std::numeric_limits<double>::infinity()
-                                                  : -std::numeric_limits<double>::infinity()));
-        }
-        plans.push_back(std::move(p));
-      }
+      for (int s : o.spines) plans.push_back(rowPlan(o, n, k, s, sets, pooled_load));
     }
   }
   for (auto& p : plans) {
     if (!pooled) p.table = &tables.at(p.robots);
   }
+  return plans;
+}
 
-  // Tasks: (row, block), row-major; each writes its own count.
-  struct Task {
-    std::size_t row;
-    std::int64_t block;
-    std::int64_t work;
-  };
+/// One block of one row; each writes its own count.
+struct Task {
+  std::size_t row;
+  std::int64_t block;
+  std::int64_t work;  ///< capacities drawn, for the progress
+};
+
+/// The tasks of \p plans, row-major.
+std::vector<Task> tasksOf(const std::vector<RowPlan>& plans) {
   std::vector<Task> tasks;
-  std::int64_t total_work = 0;
   for (std::size_t r = 0; r < plans.size(); ++r) {
     const auto per_trial =
         static_cast<std::int64_t>(plans[r].robots - plans[r].failing) * plans[r].spines;
@@ -554,12 +583,19 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
       const std::int64_t n =
           std::min(kMonteCarloBlockTrials, plans[r].trials - b * kMonteCarloBlockTrials);
       tasks.push_back({r, b, n * per_trial});
-      total_work += n * per_trial;
     }
   }
-  std::vector<std::int64_t> counts(tasks.size(), 0);
+  return tasks;
+}
 
-  const Kernel kernel(o, pooled);
+/// The count of every task, run by \p threads threads (0: one per core, never more than the
+/// tasks), the caller's among them; only the caller reports progress.
+std::vector<std::int64_t> runTasks(const Kernel& kernel, const std::vector<RowPlan>& plans,
+                                   const std::vector<Task>& tasks, int threads_option,
+                                   const ProgressFn& progress) {
+  std::int64_t total_work = 0;
+  for (const Task& t : tasks) total_work += t.work;
+  std::vector<std::int64_t> counts(tasks.size(), 0);
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> done_work{0};
   auto worker = [&](bool caller) {
@@ -581,29 +617,31 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
     }
   };
 
-  unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
-                                   : std::max(1U, std::thread::hardware_concurrency());
+  unsigned threads = threads_option > 0 ? static_cast<unsigned>(threads_option)
+                                        : std::max(1U, std::thread::hardware_concurrency());
   threads =
       static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, tasks.size())));
-  {
-    std::vector<std::thread> pool;
-    pool.reserve(threads - 1);
-    try {
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, false);
-    } catch (...) {
-      next.store(tasks.size());
-      for (auto& th : pool) th.join();
-      throw;
-    }
-    worker(true);
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  try {
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, false);
+  } catch (...) {
+    next.store(tasks.size());
     for (auto& th : pool) th.join();
+    throw;
   }
-  if (progress) progress(1.0, {});
+  worker(true);
+  for (auto& th : pool) th.join();
+  return counts;
+}
 
-  // Reduce in block order.
-  MonteCarloResult result;
-  result.model = model.name();
-  result.rows.reserve(plans.size());
+/// The rows of the result: each row's failures summed over its blocks in block order, with
+/// its Wilson interval.
+std::vector<FailureRow> failureRows(const std::vector<RowPlan>& plans,
+                                    const std::vector<Task>& tasks,
+                                    const std::vector<std::int64_t>& counts) {
+  std::vector<FailureRow> rows;
+  rows.reserve(plans.size());
   std::vector<std::int64_t> failures(plans.size(), 0);
   for (std::size_t i = 0; i < tasks.size(); ++i) failures[tasks[i].row] += counts[i];
   for (std::size_t r = 0; r < plans.size(); ++r) {
@@ -617,8 +655,26 @@ MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel
     const WilsonInterval w = wilsonInterval(row.failures, row.trials);
     row.ci_low = w.low;
     row.ci_high = w.high;
-    result.rows.push_back(row);
+    rows.push_back(row);
   }
+  return rows;
+}
+
+}  // namespace
+
+MonteCarloResult runMonteCarlo(const MonteCarloOptions& options, const LoadModel& model,
+                               const ProgressFn& progress) {
+  const MonteCarloOptions o = options.normalized();
+  LoadTables tables;  // outlives the rows that point into it
+  const std::vector<RowPlan> plans = planRows(o, model, tables);
+  const std::vector<Task> tasks = tasksOf(plans);
+  const Kernel kernel(o, model.pooled());
+  const std::vector<std::int64_t> counts = runTasks(kernel, plans, tasks, o.threads, progress);
+  if (progress) progress(1.0, {});
+
+  MonteCarloResult result;
+  result.model = model.name();
+  result.rows = failureRows(plans, tasks, counts);
   result.critical = criticalSpines(result.rows);
   return result;
 }
