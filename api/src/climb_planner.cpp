@@ -76,6 +76,7 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     so.time_limit = request.time_limit_s;
     so.horizon = request.horizon_m;
     so.heuristic_weight = request.heuristic_weight;
+    so.seed = static_cast<std::uint32_t>(request.seed);
     so.objective = weightsOf(request);
     planner::StartSearch start_search;
     start_search.site_radius_m = request.site_radius_m;

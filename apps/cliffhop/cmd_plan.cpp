@@ -42,6 +42,7 @@ struct PlanOptions {
   std::string terrain;
   double site_radius{kRequest.site_radius_m};
   double start_search_radius{kRequest.start_search_radius_m};
+  int seed{kRequest.seed};
   std::vector<double> weights;
   double time_limit{kRequest.time_limit_s};
   double horizon{kRequest.horizon_m};
@@ -79,6 +80,7 @@ planner::PlanRequest requestFrom(const PlanOptions& o, const CLI::App& sub,
   if (given("--hop-rise")) req.hop_rise_m = o.hop_rise;
   if (given("--site-radius")) req.site_radius_m = o.site_radius;
   if (given("--start-search-radius")) req.start_search_radius_m = o.start_search_radius;
+  if (given("--seed")) req.seed = o.seed;
   if (given("--time-limit")) req.time_limit_s = o.time_limit;
   if (given("--horizon")) req.horizon_m = o.horizon;
   if (given("--heuristic-weight")) req.heuristic_weight = o.heuristic_weight;
@@ -94,6 +96,7 @@ InputError asFlag(const InputError& e, const CLI::App& sub) {
       {"plan.hop_rise_m", "--hop-rise"},
       {"plan.site_radius_m", "--site-radius"},
       {"plan.start_search_radius_m", "--start-search-radius"},
+      {"plan.seed", "--seed"},
       {"plan.time_limit_s", "--time-limit"},
       {"plan.horizon_m", "--horizon"},
       {"plan.heuristic_weight", "--heuristic-weight"},
@@ -256,6 +259,10 @@ Runner addPlanCommand(CLI::App& app) {
                   "how far the planner may move the formation from its scenario positions to "
                   "find a valid start stance [m]; 0: anywhere along the foot of the cliff (the "
                   "fixed gait starts where the formation is put)")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed,
+                  "seed of OMPL's sampling planners (rrt, kpiece, sst, est, pdst): the same seed, "
+                  "the same plan; the stance search and the fixed gait draw no random numbers")
       ->capture_default_str();
   sub->add_option("--objective", o->objective,
                   "what the search minimises (an OMPL optimization objective): propellant [kg], "

@@ -6,6 +6,8 @@
 #include <limits>
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
@@ -32,6 +34,13 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   rules.lowest_robots = std::max(rules.lowest_robots, rules.hop_at_once);
   auto problem =
       std::make_shared<const ClimbProblem>(s, sites, costs, start, goal_height, rules, o.objective);
+  // Every generator OMPL makes from here on is seeded from this one. OMPL says, once generators
+  // exist, that a new seed cannot make sampling deterministic: it can for those made after, and
+  // this search makes its own.
+  const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(o.seed);
+  ompl::msg::setLogLevel(level);
   ompl_climb::ClimbSetup setup(problem);
   const ob::PlannerPtr planner = setup.makePlanner(o.planner);
   auto* ours = dynamic_cast<ompl_climb::StanceSearchPlanner*>(planner.get());

@@ -270,6 +270,28 @@ TEST(ClimbPlanners, OmplsControlPlannersClimbAShortWallOnTheSameProblem) {
   }
 }
 
+TEST(ClimbPlanners, TheSameSeedGivesTheSamePath) {
+  // RRT samples hops: two searches with one seed take the same hops, whatever ran before.
+  const Climb c(0.8);
+  SearchOptions o;
+  o.planner = "rrt";
+  o.time_limit = 20.0;
+  o.seed = 7;
+  auto path = [&] {
+    const SearchResult r =
+        searchStances(c.scenario, c.sites, marsTable(), c.problem->start(), 0.8, o);
+    EXPECT_TRUE(r.solved()) << r.reason;
+    std::vector<std::vector<std::uint32_t>> stances;
+    for (const SearchStep& step : r.path) stances.push_back(step.stance);
+    return stances;
+  };
+  const auto first = path();
+  o.seed = 8;
+  (void)path();  // another seed between the two
+  o.seed = 7;
+  EXPECT_EQ(path(), first);
+}
+
 TEST(ClimbPlanners, TwoRobotsHopTogetherWhenAsked) {
   const Climb c(2.0);
   SearchOptions o;

@@ -65,6 +65,43 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   EXPECT_GE(plan.plan.totals.worst_contingency_margin, 1.0);
 }
 
+// The table with sideways and downward hops as well (the default's extent, coarser in mass).
+const HopCostModel& traverseTable() {
+  static const HopCostModel m = [] {
+    HopTableGrid g;
+    g.rise_max = 2.0;
+    g.mass_levels = 2;
+    return HopCostModel(dynamics::RobotParams{}, dynamics::GravityField::uniform(3.71),
+                        hop::HopLimits{}, g);
+  }();
+  return m;
+}
+
+TEST(StanceSearch, ARouteThatExistsOnlyRoundASlabIsFound) {
+  // Bare rock from 3 to 5.5 m high across the wall, thicker than a hop reaches (1.8 m), but for
+  // a gap from x = 3.5 to 5.5 m; the formation starts at x 0 to 1.5 m, left of the gap: the
+  // only way up is a traverse to it, with hops sideways and down as well as up.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-0.5, 6.5, -0.2, 10.0, 0.1,
+                              {{-1.0, 3.5, 3.0, 5.5}, {5.5, 7.0, 3.0, 5.5}});
+  std::string why;
+  const auto start = layoutStance(s, wall, 0.06, why);
+  ASSERT_FALSE(start.empty()) << why;
+  const SearchResult r = searchStances(s, wall, traverseTable(), start, 7.0, SearchOptions{});
+  ASSERT_TRUE(r.solved()) << r.reason;
+  // Every robot passed the slab's height, and so went through the gap.
+  for (std::size_t robot = 0; robot < start.size(); ++robot) {
+    bool through = false;
+    for (const SearchStep& step : r.path) {
+      const Eigen::Vector3d& p = wall.site(step.stance[robot]).position;
+      // The gap's edge columns (x = 3.5 and 5.5 m) are rock that holds too.
+      through = through || (p.z() > 3.0 + 1e-6 && p.z() < 5.5 - 1e-6 && p.x() > 3.5 - 1e-6 &&
+                            p.x() < 5.5 + 1e-6);
+    }
+    EXPECT_TRUE(through) << "robot " << robot + 1;
+  }
+}
+
 TEST(StanceSearch, ABandOfBareRockAcrossTheWallIsNoRouteWithItsBand) {
   // Bare rock across the whole wall from z = 4 to 8 m: the formation gets to the band and no
   // further. The answer says how high it got and which band stops it.

@@ -57,9 +57,9 @@ struct PlanRequest {
   double weight_propellant_per_kg{1.0};
   double weight_time_per_s{0.0};
   double weight_risk{0.0};
-  int hop_at_once{1};            ///< robots hopping at the same time
-  double hop_rise_m{1.27};       ///< rise of a fixed-gait hop [m] (the paper: 1.27 m)
-  double site_radius_m{0.35};    ///< how far from its ideal point a robot may grip [m]
+  int hop_at_once{1};          ///< robots hopping at the same time
+  double hop_rise_m{1.27};     ///< rise of a fixed-gait hop [m] (the paper: 1.27 m)
+  double site_radius_m{0.35};  ///< how far from its ideal point a robot may grip [m]
   /// How far the search may move the formation's layout to find a valid start stance [m]; 0:
   /// anywhere along the foot of the cliff.
   double start_search_radius_m{0.0};
@@ -67,6 +67,9 @@ struct PlanRequest {
   double horizon_m{4.0};         ///< stance search: progress of each committed segment [m]
   double heuristic_weight{3.0};  ///< stance search: w of weighted A* [-]
   bool dynamic_catch{false};     ///< also require every stance to survive a fall's snatch
+  /// Seed of the sampling planners (OMPL's): the same seed, the same plan. The stance search
+  /// and the fixed gait draw no random numbers.
+  int seed{1};
   template <class S, class V>
   static void describe(S& s, V& v) {
     v.number("goal_height_m", s.goal_height_m, Bounds::open(0.0, 1e5), "m",
@@ -97,6 +100,9 @@ struct PlanRequest {
              "stance-search: progress of each committed segment; 0 searches the whole climb");
     v.number("heuristic_weight", s.heuristic_weight, Bounds::closed(1.0, 1e6), "-",
              "stance-search: w of weighted A* (1 is optimal within its moves)");
+    v.integer("seed", s.seed, IntBounds{1, 2147483647},
+              "seed of OMPL's sampling planners (rrt, kpiece, sst, est, pdst): the same seed, the "
+              "same plan (the stance search and the fixed gait draw no random numbers)");
     v.flag("dynamic_catch", s.dynamic_catch,
            "also require every stance to survive the snatch of a fall (slower)");
   }

@@ -32,6 +32,10 @@ struct SearchOptions {
   double heuristic_weight{3.0};  ///< w of weighted A*: a segment costs at most w times the best
   double horizon{4.0};           ///< progress per committed segment [m]; 0: all at once
   std::size_t max_expansions{20000};  ///< stances a segment may expand before it gives up
+  /// Seed of OMPL's sampling planners: the seed of every random number generator the search
+  /// makes, so the same seed gives the same path (when the search ends by solving, not by the
+  /// clock).
+  std::uint32_t seed{1};
   /// The rules of the moves: reach, least rise, candidates, which robots may hop and how many
   /// together, the stance rules and the hops not to take. The search lets at least
   /// rules.hop_at_once of the robots farthest from the goal hop (rules.lowest_robots is
