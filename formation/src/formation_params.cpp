@@ -5,7 +5,6 @@
 #include <numeric>
 #include <string>
 
-#include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 
@@ -13,29 +12,6 @@ namespace cliffhop::formation {
 namespace {
 
 constexpr double kSpacing = 1.5;  // the paper's square of side 1.5 m
-
-// The longest span of a tether, in grid spacings, when robot r stands on place[r] of \p grid:
-// the distance between two tied robots, or the radius of the smallest ball round the robots tied
-// to the hub (the hub at its centre reaches them all).
-double longestSpan(const std::vector<Eigen::Vector3d>& grid, const std::vector<int>& place,
-                   const std::vector<std::array<int, 2>>& edges) {
-  double longest = 0.0;
-  std::vector<Eigen::Vector3d> hub;
-  for (const std::array<int, 2>& e : edges) {
-    if (e[0] == 0 || e[1] == 0) {
-      hub.push_back(
-          grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[0] + e[1] - 1)])]);
-      continue;
-    }
-    const Eigen::Vector3d& a =
-        grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[0] - 1)])];
-    const Eigen::Vector3d& b =
-        grid[static_cast<std::size_t>(place[static_cast<std::size_t>(e[1] - 1)])];
-    longest = std::max(longest, (a - b).norm());
-  }
-  if (!hub.empty()) longest = std::max(longest, enclosingBall(hub).radius);
-  return longest;
-}
 
 }  // namespace
 
@@ -47,12 +23,19 @@ std::vector<Eigen::Vector3d> FormationParams::layoutFor(int robots, const Tether
   std::vector<int> place(static_cast<std::size_t>(robots));
   std::iota(place.begin(), place.end(), 0);
   std::vector<int> best = place;
-  double shortest = longestSpan(grid, place, edges);
+  std::vector<Eigen::Vector3d> placed(grid.size());
+  auto span = [&] {
+    for (std::size_t r = 0; r < place.size(); ++r) {
+      placed[r] = grid[static_cast<std::size_t>(place[r])];
+    }
+    return slackSpan(placed, edges);  // in spacings
+  };
+  double shortest = span();
   // At most 8! = 40320 numberings, each a few distances: microseconds to milliseconds.
   while (std::next_permutation(place.begin(), place.end())) {
-    const double span = longestSpan(grid, place, edges);
-    if (span < shortest - 1e-9) {
-      shortest = span;
+    const double longest = span();
+    if (longest < shortest - 1e-9) {
+      shortest = longest;
       best = place;
     }
   }

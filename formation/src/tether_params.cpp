@@ -5,6 +5,8 @@
 #include <set>
 #include <string>
 
+#include "cliffhop/core/enclosing_ball.hpp"
+
 namespace cliffhop::formation {
 namespace {
 
@@ -13,6 +15,23 @@ std::string edgeText(const std::array<int, 2>& e) {
 }
 
 }  // namespace
+
+double slackSpan(const std::vector<Eigen::Vector3d>& positions,
+                 const std::vector<std::array<int, 2>>& edges) {
+  double longest = 0.0;
+  std::vector<Eigen::Vector3d> hub;
+  for (const std::array<int, 2>& e : edges) {
+    const int lo = std::min(e[0], e[1]), hi = std::max(e[0], e[1]);
+    const Eigen::Vector3d& b = positions[static_cast<std::size_t>(hi - 1)];
+    if (lo == 0) {
+      hub.push_back(b);
+    } else {
+      longest = std::max(longest, (positions[static_cast<std::size_t>(lo - 1)] - b).norm());
+    }
+  }
+  if (!hub.empty()) longest = std::max(longest, enclosingBall(hub).radius);
+  return longest;
+}
 
 std::vector<std::array<int, 2>> resolveTetherEdges(const TetherParams& tethers, int robots) {
   if (robots < 1) throw InputError("must be at least 1, got " + std::to_string(robots), "robots");

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
+#include "cliffhop/formation/tether_params.hpp"
 
 namespace cliffhop::planner {
 namespace {
@@ -66,14 +68,33 @@ std::vector<Eigen::Vector3d> shiftsToTry(const Scenario& s, const SiteSource& si
   return out;
 }
 
+// The usable site nearest (x, z) along the wall, within \p radius [m] in x and z: a rough wall's
+// surface lies in front of or behind y = 0 by its relief, which the layout knows nothing of.
+std::optional<std::uint32_t> nearestAlongWall(const SiteSource& sites, double x, double z,
+                                              double radius, std::vector<std::uint32_t>& near) {
+  constexpr double kDepth = 5.0;  // farthest the rock may lie from y = 0 [m]
+  sites.near(Eigen::Vector3d(x, 0.0, z), std::hypot(radius, kDepth), near);
+  std::optional<std::uint32_t> best;
+  double best_d = radius;
+  for (std::uint32_t i : near) {
+    const PlannerSite& s = sites.site(i);
+    const double d = std::hypot(s.position.x() - x, s.position.z() - z);
+    if (s.usable && (d < best_d || (d == best_d && best && i < *best))) {
+      best = i;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> layoutStance(const Scenario& s, const SiteSource& sites, double radius,
                                         std::string& why, const Eigen::Vector3d& shift_W) {
-  std::vector<std::uint32_t> stance;
+  std::vector<std::uint32_t> stance, near;
   for (std::size_t r = 0; r < s.formation.positions.size(); ++r) {
     const Eigen::Vector3d p = s.formation.positions[r] + shift_W;
-    const auto site = sites.nearestUsable(Eigen::Vector3d(p.x(), 0.0, p.z()), radius);
+    const auto site = nearestAlongWall(sites, p.x(), p.z(), radius, near);
     if (!site) {
       why = "robot " + std::to_string(r + 1) + " has no usable grip site within " +
             formatNumber(radius, 3) + " m of its start " + where(p);
@@ -96,15 +117,21 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
     throw InputError("must be > 0 m", "start search step");
   }
   const StanceChecker checker(s, sites, o.stance);
+  const std::vector<std::array<int, 2>> edges =
+      formation::resolveTetherEdges(s.tethers, s.formation.robots);
   StartStance out;
   std::map<std::string, std::size_t> failures;
-  // Returns whether the layout moved by d stands; counts why not.
-  auto attempt = [&](const Eigen::Vector3d& d, std::string& why) {
+  // Returns whether the layout moved by d stands (with every tether slack, when asked); counts
+  // why not.
+  auto attempt = [&](const Eigen::Vector3d& d, bool slack, std::string& why) {
     ++out.tried;
     std::vector<std::uint32_t> stance = layoutStance(s, sites, o.site_radius_m, why, d);
     if (stance.empty()) {
       ++failures["a robot has no usable grip site within " + formatNumber(o.site_radius_m, 3) +
                  " m of its place"];
+      return false;
+    }
+    if (slack && formation::slackSpan(checker.centres(stance), edges) > s.tethers.rest_length) {
       return false;
     }
     const StanceVerdict v = checker.check(stance, s.robot.mass, 0);
@@ -118,11 +145,17 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
     out.verdict = v;
     return true;
   };
-  std::string as_placed;
-  if (attempt(Eigen::Vector3d::Zero(), as_placed)) return out;
-  std::string why;
-  for (const Eigen::Vector3d& d : shiftsToTry(s, sites, o)) {
-    if (attempt(d, why)) return out;
+  std::string as_placed, why;
+  const std::vector<Eigen::Vector3d> shifts = shiftsToTry(s, sites, o);
+  for (const bool slack : {true, false}) {
+    if (attempt(Eigen::Vector3d::Zero(), slack, slack ? why : as_placed)) return out;
+    for (const Eigen::Vector3d& d : shifts) {
+      if (attempt(d, slack, why)) return out;
+    }
+    if (slack) {
+      out.tried = 0;  // count the places of the full search only
+      failures.clear();
+    }
   }
   out.reason = "no valid start stance: where the layout stands, " + as_placed;
   auto most = std::max_element(failures.begin(), failures.end(),

@@ -2,13 +2,7 @@
 # The cliffhop command as a user and a script see it: help, version, exit codes, messages that
 # name file, line and key, the JSON round trip, and output files that are never half-written.
 # Usage: CLIFFHOP=path/to/cliffhop cli_tests.sh SOURCE_DIR
-set -uo pipefail
-src=${1:?source dir}
-bin=${CLIFFHOP:?set CLIFFHOP to the cliffhop binary}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
+source "$(dirname "${BASH_SOURCE[0]}")/test_env.sh"
 
 check() {  # check NAME COMMAND...: the command must succeed
   local name=$1; shift
@@ -569,11 +563,11 @@ check "tradestudy overlap count message" has "'--overlap-count' is only read wit
 check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json
 check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['status']=='solved' and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
 check "plan rrt (OMPL) json" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --json
+check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['planner']=='rrt'"
 check "plan rrt seeded" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --seed 3 --out "$tmp/rrt-a.json"
 check "plan rrt seeded again" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --seed 3 --out "$tmp/rrt-b.json"
 check "plan rrt: the same seed, the same plan" cmp -s "$tmp/rrt-a.json" "$tmp/rrt-b.json"
 check "plan seed 0 exits 2" run 2 plan --seed 0
-check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['planner']=='rrt'"
 check "plan weighted objective" run 0 plan --planner stance-search --objective weighted --weights 1,0.001,0.01 --goal-height 1.5
 check "plan two at once" run 0 plan --planner stance-search --hop-at-once 2 --goal-height 1.5
 check "plan weighted without weights exits 2" run 2 plan --planner stance-search --objective weighted

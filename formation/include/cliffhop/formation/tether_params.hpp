@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/fields.hpp"
 #include "cliffhop/core/format.hpp"
@@ -85,6 +87,13 @@ namespace cliffhop::formation {
 /// range, a self-loop, a repeated edge, or a network that leaves a robot unconnected.
 [[nodiscard]] std::vector<std::array<int, 2>> resolveTetherEdges(const TetherParams& tethers,
                                                                  int robots);
+
+/// How long the tethers \p edges (as resolveTetherEdges gives them) must be for all to be slack
+/// with the robots at \p positions [m]: the largest distance between two tied robots, and the
+/// radius of the smallest ball round the robots tied to the hub (the hub at its centre reaches
+/// them all) [m].
+[[nodiscard]] double slackSpan(const std::vector<Eigen::Vector3d>& positions,
+                               const std::vector<std::array<int, 2>>& edges);
 
 /// True when the edges of \p tethers for \p robots robots use the hub (node 0).
 [[nodiscard]] bool usesHub(const TetherParams& tethers, int robots);

@@ -42,8 +42,8 @@ struct StartStance {
   [[nodiscard]] bool found() const { return !sites.empty(); }
 };
 
-/// The usable site nearest each robot's position in the layout moved by \p shift_W, projected
-/// onto the wall, within \p radius [m]. Empty, with \p why set, when a robot has none.
+/// The usable site nearest each robot's position in the layout moved by \p shift_W, along the
+/// wall (within \p radius [m] in x and z, wherever the rock lies in y). Empty, with \p why set, when a robot has none.
 [[nodiscard]] std::vector<std::uint32_t> layoutStance(const Scenario& scenario,
                                                       const SiteSource& sites, double radius,
                                                       std::string& why,
@@ -51,7 +51,9 @@ struct StartStance {
 
 /// The start stance of \p scenario's formation on \p sites: the layout where it stands if that
 /// is a valid stance, else the valid stance of the layout moved least (along the foot: lowest
-/// first, then nearest in x). Throws InputError for options out of range.
+/// first, then nearest in x). A stance whose tethers can all be slack is taken before one with
+/// a tether taut (a robot on a taut tether is pulled as it takes off, and the planner's hops
+/// model no tether pull). Throws InputError for options out of range.
 [[nodiscard]] StartStance findStartStance(const Scenario& scenario, const SiteSource& sites,
                                           const StartSearch& search = {});
 
