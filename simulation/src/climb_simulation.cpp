@@ -646,7 +646,7 @@ std::vector<dynamics::ThrustNode> Climb::hopBack(std::size_t r, Flight flight, d
       if (profile.empty()) why = hop.reason;
       break;
     }
-    const std::vector<dynamics::ThrustNode> trial = hop.thrustProfile();
+    std::vector<dynamics::ThrustNode> trial = hop.thrustProfile();
     const Snapshot saved = snapshot();
     takeOff(r, trial, t_, b.s.p_W, site, flight);
     bool flew = fly({r});
