@@ -21,9 +21,9 @@
 #include "cliffhop/formation/tether_statics.hpp"
 #include "cliffhop/planner/field_io.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 
 namespace cliffhop::analysis {
 namespace {

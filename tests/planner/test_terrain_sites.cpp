@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/planner/fixed_gait.hpp"
-#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/stance_search.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/terrain/cliff.hpp"
 #include "cliffhop/terrain/microspine_model.hpp"
 

@@ -43,7 +43,8 @@ struct StartStance {
 };
 
 /// The usable site nearest each robot's position in the layout moved by \p shift_W, along the
-/// wall (within \p radius [m] in x and z, wherever the rock lies in y). Empty, with \p why set, when a robot has none.
+/// wall (within \p radius [m] in x and z, wherever the rock lies in y). Empty, with \p why set,
+/// when a robot has none.
 [[nodiscard]] std::vector<std::uint32_t> layoutStance(const Scenario& scenario,
                                                       const SiteSource& sites, double radius,
                                                       std::string& why,
