@@ -9,13 +9,6 @@
 #include "cliffhop/planner/start_stance.hpp"
 
 namespace cliffhop::planner {
-namespace {
-
-std::string where(const Eigen::Vector3d& p) {
-  return "(" + formatNumber(p.x(), 4) + ", " + formatNumber(p.z(), 4) + ")";
-}
-
-}  // namespace
 
 PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal_height,
                          const FixedGaitOptions& o, const ProgressFn& progress) {
@@ -94,7 +87,7 @@ PlanResult planFixedGait(const Scenario& s, const SiteSource& sites, double goal
         if (!to) {
           out.reason = "stuck at height " + formatNumber(lowest(), 4) + " m: robot " +
                        std::to_string(k + 1) + " finds no usable grip site within " +
-                       formatNumber(o.site_radius, 3) + " m of " + where(ideal);
+                       formatNumber(o.site_radius, 3) + " m of " + wallPointText(ideal);
           plan.computeTotals();
           return out;
         }

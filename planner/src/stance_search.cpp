@@ -58,8 +58,6 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
 
   SearchResult out;
   out.planner = o.planner;
-  out.cut_off = problem->cutOff(start);
-  out.reachable_top_z = problem->reachableTopZ(start);
   const auto t0 = std::chrono::steady_clock::now();
   StanceVerdict first = problem->arrive(start);
   if (!first.valid()) {
@@ -107,6 +105,9 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     out.path.push_back(std::move(st));
   }
   if (!out.solved()) {
+    // Only a failed search needs to know whether the coarse route could have got it there.
+    out.cut_off = problem->cutOff(start);
+    out.reachable_top_z = problem->reachableTopZ(start);
     if (ours && !ours->lastReason().empty()) {
       out.reason = ours->lastReason();
     } else {

@@ -13,10 +13,6 @@
 namespace cliffhop::planner {
 namespace {
 
-std::string where(const Eigen::Vector3d& p) {
-  return "(" + formatNumber(p.x(), 4) + ", " + formatNumber(p.z(), 4) + ")";
-}
-
 // The moves of the layout to try, best first.
 std::vector<Eigen::Vector3d> shiftsToTry(const Scenario& s, const SiteSource& sites,
                                          const StartSearch& o) {
@@ -89,6 +85,10 @@ std::optional<std::uint32_t> nearestAlongWall(const SiteSource& sites, double x,
 
 }  // namespace
 
+std::string wallPointText(const Eigen::Vector3d& p) {
+  return "(" + formatNumber(p.x(), 4) + ", " + formatNumber(p.z(), 4) + ")";
+}
+
 std::vector<std::uint32_t> layoutStance(const Scenario& s, const SiteSource& sites, double radius,
                                         std::string& why, const Eigen::Vector3d& shift_W) {
   std::vector<std::uint32_t> stance, near;
@@ -97,7 +97,7 @@ std::vector<std::uint32_t> layoutStance(const Scenario& s, const SiteSource& sit
     const auto site = nearestAlongWall(sites, p.x(), p.z(), radius, near);
     if (!site) {
       why = "robot " + std::to_string(r + 1) + " has no usable grip site within " +
-            formatNumber(radius, 3) + " m of its start " + where(p);
+            formatNumber(radius, 3) + " m of its start " + wallPointText(p);
       return {};
     }
     stance.push_back(*site);

@@ -63,8 +63,9 @@ struct SearchResult {
   /// Highest grip of any robot over the stances searched (stance-search) or on the path,
   /// frame W [m].
   double top_z{0.0};
-  /// The coarse route has no way from the start to the goal (ClimbProblem::cutOff), and how
-  /// high it lets the formation go, frame W [m] (ClimbProblem::reachableTopZ).
+  /// When the search fails: the coarse route has no way from the start to the goal
+  /// (ClimbProblem::cutOff), and how high it lets the formation go, frame W [m]
+  /// (ClimbProblem::reachableTopZ).
   bool cut_off{false};
   double reachable_top_z{0.0};
   double seconds{0.0};  ///< time the planner ran [s]

@@ -42,6 +42,9 @@ struct StartStance {
   [[nodiscard]] bool found() const { return !sites.empty(); }
 };
 
+/// A point of the wall as its (x, z) [m], for messages: "(1.5, 0)".
+[[nodiscard]] std::string wallPointText(const Eigen::Vector3d& p);
+
 /// The usable site nearest each robot's position in the layout moved by \p shift_W, along the
 /// wall (within \p radius [m] in x and z, wherever the rock lies in y). Empty, with \p why set,
 /// when a robot has none.
