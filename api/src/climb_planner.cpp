@@ -82,18 +82,8 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     start_search.site_radius_m = request.site_radius_m;
     start_search.shift_max_m = request.start_search_radius_m;
     start_search.stance = so.rules.stance;
-    const planner::StartStance start = planner::findStartStance(s, *sites, start_search);
-    if (!start.found()) {
-      r.status = PlanStatus::invalid_start;
-      r.reason = start.reason;
-      r.plan.scenario = s;
-      r.plan.planner = so.planner;
-      r.plan.goal_height = request.goal_height_m;
-    } else {
-      // Every hop solved exactly; one that cannot be is planned round.
-      r = planner::planClimb(s, *sites, hopCosts(), start.sites, request.goal_height_m, so,
-                             request.objectiveName());
-    }
+    r = planner::planFromStarts(s, *sites, hopCosts(), request.goal_height_m, so, start_search,
+                                request.objectiveName(), planner::kStartsTried, progress);
   }
   r.plan.objective = request.objectiveName();
   r.plan.scenario.plan = request;  // the plan file records what it was made with

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/util/Console.h>
@@ -22,7 +23,8 @@ namespace ob = ompl::base;
 
 SearchResult searchStances(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
                            const std::vector<std::uint32_t>& start, double goal_height,
-                           const SearchOptions& o, const std::function<bool()>& stop) {
+                           const SearchOptions& o, const std::function<bool()>& stop,
+                           const ProgressFn& progress) {
   if (!(o.heuristic_weight >= 1.0)) {
     throw InputError("must be >= 1, got " + formatNumber(o.heuristic_weight),
                      "plan.heuristic_weight");
@@ -47,6 +49,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   if (ours) {
     ours->setHeuristicWeight(o.heuristic_weight);
     ours->setHorizon(o.horizon);
+    ours->setProgress(progress);
     ours->setMaxExpansions(static_cast<unsigned int>(
         std::min<std::size_t>(o.max_expansions, std::numeric_limits<unsigned int>::max())));
   }
@@ -167,12 +170,21 @@ struct Checkpoint {
 // Solve the hops of path[1..] exactly onto \p plan, the robots at \p mass [kg] and the clock at
 // \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), its
 // robot in \p failed_robot and why in \p why; \p before, when given, gets the checkpoint
-// before every step (index k - 1 for step k).
+// before every step (index k - 1 for step k). \p progress hears of the hops solved.
 std::size_t solvePath(const Scenario& s, const SiteSource& sites,
                       const std::vector<SearchStep>& path, Plan& plan, std::vector<double>& mass,
                       double& clock, int& failed_robot, std::string& why,
-                      std::vector<Checkpoint>* before = nullptr) {
+                      std::vector<Checkpoint>* before = nullptr, const ProgressFn& progress = {}) {
+  std::size_t total = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) total += path[k].robots.size();
+  std::size_t solved = 0;
   for (std::size_t k = 1; k < path.size(); ++k) {
+    if (progress) {
+      progress(
+          static_cast<double>(solved) / static_cast<double>(total),
+          "exact hops: " + std::to_string(solved) + " of " + std::to_string(total) + " solved");
+    }
+    solved += path[k].robots.size();
     if (before) before->push_back({plan.hops.size(), mass, clock});
     const SearchStep& prev = path[k - 1];
     const SearchStep& step = path[k];
@@ -244,7 +256,7 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
 PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
                      const std::vector<std::uint32_t>& start, double goal_height,
                      const SearchOptions& options, const std::string& objective_name,
-                     int max_repairs) {
+                     int max_repairs, const ProgressFn& progress) {
   PlanResult out;
   Plan& plan = out.plan;
   plan.planner = options.planner;
@@ -279,13 +291,24 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   double clock = 0.0;
   double top_z = -std::numeric_limits<double>::infinity();
   for (int repairs = 0;; ++repairs) {
-    const SearchResult found = searchStances(s, sites, costs, from, goal_z - lowest(from), o);
+    ProgressFn searching;
+    if (progress) {
+      // The search measures from where it starts: after a repair, from the stance it backed to.
+      const std::string label =
+          repairs == 0 ? "search: "
+                       : "search again after " + std::to_string(repairs) + " unsolvable hops: ";
+      searching = [&progress, label](double f, const std::string& what) {
+        progress(f, label + what);
+      };
+    }
+    const SearchResult found =
+        searchStances(s, sites, costs, from, goal_z - lowest(from), o, {}, searching);
     top_z = std::max(top_z, found.top_z);
     int robot = 0;
     std::string why;
     std::vector<Checkpoint> before;
     const std::size_t failed =
-        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before);
+        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before, progress);
     if (failed == 0) {
       out.status = found.status;
       if (!out.solved()) out.reason = found.reason;
@@ -326,6 +349,37 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   }
   plan.computeTotals();
   return out;
+}
+
+PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
+                          double goal_height, const SearchOptions& options,
+                          StartSearch start_search, const std::string& objective_name, int starts,
+                          const ProgressFn& progress) {
+  PlanResult best;
+  int tried = 0;
+  for (; tried < std::max(starts, 1); ++tried) {
+    const StartStance start = findStartStance(s, sites, start_search);
+    if (!start.found()) {
+      if (tried > 0) break;  // no other place to start: the attempts made stand
+      best.status = PlanStatus::invalid_start;
+      best.reason = start.reason;
+      best.plan.scenario = s;
+      best.plan.planner = options.planner;
+      best.plan.goal_height = goal_height;
+      return best;
+    }
+    PlanResult r = planClimb(s, sites, costs, start.sites, goal_height, options, objective_name,
+                             kMaxRepairs, progress);
+    const bool higher = tried == 0 || (r.no_route && best.no_route &&
+                                       r.no_route->highest_m > best.no_route->highest_m + 1e-9);
+    if (r.status != PlanStatus::no_route || higher) best = std::move(r);
+    if (best.status != PlanStatus::no_route) break;
+    start_search.avoid_W.push_back(start.shift_W);
+  }
+  if (best.status == PlanStatus::no_route && tried > 1) {
+    best.reason += " (the highest of " + std::to_string(tried) + " start places tried)";
+  }
+  return best;
 }
 
 }  // namespace cliffhop::planner

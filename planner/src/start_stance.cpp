@@ -123,7 +123,13 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
   std::map<std::string, std::size_t> failures;
   // Returns whether the layout moved by d stands (with every tether slack, when asked); counts
   // why not.
+  auto avoided = [&o](const Eigen::Vector3d& d) {
+    return std::any_of(o.avoid_W.begin(), o.avoid_W.end(), [&](const Eigen::Vector3d& a) {
+      return std::hypot(d.x() - a.x(), d.z() - a.z()) < o.avoid_radius_m;
+    });
+  };
   auto attempt = [&](const Eigen::Vector3d& d, bool slack, std::string& why) {
+    if (avoided(d)) return false;
     ++out.tried;
     std::vector<std::uint32_t> stance = layoutStance(s, sites, o.site_radius_m, why, d);
     if (stance.empty()) {
@@ -157,7 +163,8 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
       failures.clear();
     }
   }
-  out.reason = "no valid start stance: where the layout stands, " + as_placed;
+  out.reason = as_placed.empty() ? "no valid start stance away from the places already tried"
+                                 : "no valid start stance: where the layout stands, " + as_placed;
   auto most = std::max_element(failures.begin(), failures.end(),
                                [](const auto& a, const auto& b) { return a.second < b.second; });
   if (out.tried > 1 && most != failures.end()) {

@@ -1,5 +1,7 @@
 #include "cliffhop/planner/stance_search.hpp"
 
+#include <algorithm>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -120,6 +122,71 @@ TEST(StanceSearch, ABandOfBareRockAcrossTheWallIsNoRouteWithItsBand) {
   EXPECT_NEAR((*r.no_route->blocked_z_m)[1], 8.0, 0.11);
   EXPECT_THAT(r.no_route->reason, HasSubstr("bare rock"));
   EXPECT_THAT(r.reason, HasSubstr("no way up: the formation climbs to"));
+}
+
+TEST(StanceSearch, AStartInAPocketOfTheRockIsLeftForAnotherPlaceAlongTheFoot) {
+  // The best place along the foot (lowest, nearest the layout) is a pocket: bare rock above it
+  // beyond a hop's reach and bare rock beside it wider than a hop, the rest of the wall open
+  // from x = 5 m. From the pocket there is no route; from the foot farther along there is.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-1.0, 9.0, -0.2, 8.0, 0.1,
+                              {{-2.0, 5.0, 2.0, 8.5}, {2.2, 5.0, -1.0, 2.5}});
+  const StartStance first = findStartStance(s, wall, StartSearch{});
+  ASSERT_TRUE(first.found()) << first.reason;
+  for (std::uint32_t site : first.sites) ASSERT_LT(wall.site(site).position.x(), 2.2);
+
+  const PlanResult once =
+      planFromStarts(s, wall, marsTable(), 5.0, SearchOptions{}, StartSearch{}, "propellant", 1);
+  EXPECT_EQ(once.status, PlanStatus::no_route) << once.reason;
+
+  const PlanResult r =
+      planFromStarts(s, wall, marsTable(), 5.0, SearchOptions{}, StartSearch{}, "propellant");
+  ASSERT_TRUE(r.solved()) << r.reason;
+  for (const Eigen::Vector3d& c : r.plan.start_W) EXPECT_GE(c.x(), 5.0 - 1e-9);
+  for (const PlannedHop& h : r.plan.hops) EXPECT_GE(h.to_W.x(), 5.0 - 1e-9) << "robot " << h.robot;
+}
+
+TEST(StanceSearch, ProgressTellsOfTheSearchThenOfTheExactHops) {
+  // Reports come from the search (height reached of the goal, stances expanded) and then
+  // from the exact solves (hops solved of the path's), each share in [0, 1] and growing.
+  const Wall w;
+  std::vector<std::pair<double, std::string>> heard;
+  const PlanResult r =
+      planClimb(w.scenario, w.sites, marsTable(), w.start, 3.0, SearchOptions{}, "propellant",
+                kMaxRepairs, [&heard](double f, const std::string& what) {
+                  heard.emplace_back(f, what);
+                });
+  ASSERT_TRUE(r.solved()) << r.reason;
+  std::vector<double> search, exact;
+  for (const auto& [f, what] : heard) {
+    EXPECT_GE(f, 0.0) << what;
+    EXPECT_LE(f, 1.0) << what;
+    if (what.rfind("search: ", 0) == 0) {
+      EXPECT_TRUE(exact.empty()) << "the search reports after the exact hops began: " << what;
+      EXPECT_THAT(what, HasSubstr("stances expanded"));
+      search.push_back(f);
+    } else {
+      EXPECT_THAT(what, HasSubstr("exact hops: "));
+      exact.push_back(f);
+    }
+  }
+  ASSERT_FALSE(search.empty());
+  EXPECT_TRUE(std::is_sorted(search.begin(), search.end()));
+  EXPECT_GE(search.back(), 0.9);  // the last segment reaches the goal
+  ASSERT_EQ(exact.size(), r.plan.hops.size());  // one report before each step's hop
+  EXPECT_TRUE(std::is_sorted(exact.begin(), exact.end()));
+  EXPECT_EQ(exact.front(), 0.0);
+}
+
+TEST(StanceSearch, AWallWithoutAPlaceToStartSaysSo) {
+  // Every site bare: no start stance anywhere, and the answer is that, not a search.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-1.0, 4.0, -0.2, 4.0, 0.1, {{-2.0, 5.0, -1.0, 5.0}});
+  const PlanResult r =
+      planFromStarts(s, wall, marsTable(), 3.0, SearchOptions{}, StartSearch{}, "propellant");
+  EXPECT_EQ(r.status, PlanStatus::invalid_start);
+  EXPECT_THAT(r.reason, HasSubstr("no valid start stance"));
+  EXPECT_TRUE(r.plan.hops.empty());
 }
 
 TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {

@@ -48,6 +48,22 @@ TEST(StartStance, TheLayoutMovesAlongTheFootPastBareRock) {
   EXPECT_TRUE(checker.check(st.sites, s.robot.mass, 0).valid());
 }
 
+TEST(StartStance, APlaceAlreadyTriedIsAvoided) {
+  // The layout stands where it is put; told to avoid that place and one 3.5 m along, the
+  // start is the nearest place at least avoid_radius_m from both, still at the foot.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-6.0, 8.0, -0.5, 4.0, 0.05, {});
+  StartSearch o;
+  o.avoid_W = {Eigen::Vector3d::Zero(), Eigen::Vector3d(3.5, 0.0, 0.0)};
+  const StartStance st = findStartStance(s, wall, o);
+  ASSERT_TRUE(st.found()) << st.reason;
+  for (const Eigen::Vector3d& a : o.avoid_W) {
+    EXPECT_GE(std::hypot(st.shift_W.x() - a.x(), st.shift_W.z() - a.z()), o.avoid_radius_m);
+  }
+  EXPECT_NEAR(st.shift_W.x(), -3.0, 1e-9);  // nearest in x to the layout, on the free side
+  EXPECT_NEAR(st.shift_W.z(), -0.5, 1e-9);  // the foot: the lowest row of sites
+}
+
 TEST(StartStance, ABoundedSearchSaysWhatStopsIt) {
   // The same rock, but the layout may move only 1 m: no place within it.
   const Scenario s = defaultScenario();

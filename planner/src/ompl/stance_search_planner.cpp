@@ -5,9 +5,11 @@
 #include <limits>
 #include <queue>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalRegion.h>
 #include <ompl/control/PathControl.h>
 #include <ompl/control/SpaceInformation.h>
@@ -33,6 +35,8 @@ struct StanceHash {
   }
 };
 
+using StanceSet = std::unordered_set<Stance, StanceHash>;
+
 struct Node {
   Stance stance;
   double g{0.0};
@@ -53,6 +57,211 @@ void combinations(int n, int k, std::vector<std::vector<int>>& out) {
     for (int j = i + 1; j < k; ++j)
       pick[static_cast<std::size_t>(j)] = pick[static_cast<std::size_t>(j - 1)] + 1;
   }
+}
+
+// Highest grip of a stance, frame W [m].
+double topOf(const ClimbProblem& p, const Stance& stance) {
+  double z = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t site : stance) z = std::max(z, p.sites().site(site).position.z());
+  return z;
+}
+
+// Expansions between two progress reports within a segment.
+constexpr std::size_t kReportEvery = 500;
+
+// What a solve has seen over all its segments.
+struct Tally {
+  std::size_t expansions{0};
+  std::size_t generated{0};
+  double best_height{0.0};  // highest lowest-robot height above the start [m]
+  double top_z{0.0};        // highest grip, frame W [m]
+  const ProgressFn* progress{nullptr};
+  double goal_height{0.0};  // [m]
+
+  // Tell the progress callback how high the climb has got.
+  void report() const {
+    if (progress == nullptr || !*progress) return;
+    const double share = goal_height > 0.0 ? std::min(1.0, best_height / goal_height) : 1.0;
+    (*progress)(share, formatNumber(best_height, 3) + " of " + formatNumber(goal_height, 4) +
+                           " m, " + std::to_string(expansions) + " stances expanded");
+  }
+};
+
+// One segment of the receding horizon: weighted A* over the stance graph from a committed
+// stance until a stance has at most `target` still to go. Successors are the candidate hops of
+// the lowest robots that have one, `at_once` of them together; a stance in `dead` (proved to
+// lead nowhere at this weight) is not entered.
+class SegmentSearch {
+ public:
+  struct Outcome {
+    std::vector<Stance> stances;  // after the start, to the one that reached the target
+    bool exhausted{false};        // every stance reachable from the start was expanded
+  };
+
+  SegmentSearch(const ob::SpaceInformationPtr& si, const ob::GoalRegion& goal,
+                const ob::OptimizationObjective& opt)
+      : si_(si),
+        space_(*si->getStateSpace()->as<StanceStateSpace>()),
+        p_(space_.problem()),
+        goal_(goal),
+        opt_(opt),
+        at_once_(p_.rules().hop_at_once),
+        lowest_(std::max({p_.rules().lowest_robots, at_once_, 1})),
+        a_(si->allocState()),
+        b_(si->allocState()) {}
+  ~SegmentSearch() {
+    si_->freeState(a_);
+    si_->freeState(b_);
+  }
+  SegmentSearch(const SegmentSearch&) = delete;
+  SegmentSearch& operator=(const SegmentSearch&) = delete;
+
+  Outcome run(const Stance& from, double target, double weight, std::size_t budget,
+              const StanceSet& dead, const ob::PlannerTerminationCondition& ptc, Tally& tally) {
+    nodes_.assign(1, Node{from, 0.0, -1});
+    index_.clear();
+    index_.emplace(from, 0);
+    open_ = {};
+    closed_.clear();
+    space_.set(a_, from);
+    open_.emplace(weight * opt_.costToGo(a_, &goal_).value(), 0);
+    std::size_t expanded = 0;
+    while (!open_.empty() && !ptc()) {
+      const long id = open_.top().second;
+      open_.pop();
+      const auto uid = static_cast<std::size_t>(id);
+      if (uid < closed_.size() && closed_[uid]) continue;
+      if (closed_.size() <= uid) closed_.resize(uid + 1, 0);
+      closed_[uid] = 1;
+      const Stance& stance = nodes_[uid].stance;
+      tally.best_height = std::max(tally.best_height, p_.heightClimbed(stance));
+      tally.top_z = std::max(tally.top_z, topOf(p_, stance));
+      space_.set(a_, stance);
+      if (p_.stanceToGo(stance) <= target + 1e-12 || goal_.isSatisfied(a_)) return {pathTo(id)};
+      if (++expanded > budget) return {};
+      if (++tally.expansions % kReportEvery == 0) tally.report();
+      expand(id, weight, dead, tally);
+    }
+    return {{}, open_.empty()};
+  }
+
+  // The stances the last run reached; when it was exhausted, none of them leads to its target.
+  void reachedInto(StanceSet& out) const {
+    for (const Node& n : nodes_) out.insert(n.stance);
+  }
+
+ private:
+  // The successors of node \p id into the open list: every choice of at_once movers among the
+  // lowest robots that have a move (one with none is passed over for the next lowest, so that
+  // the others may open the way for it), times their candidate landings.
+  void expand(long id, double weight, const StanceSet& dead, Tally& tally) {
+    const Stance stance = nodes_[static_cast<std::size_t>(id)].stance;
+    movers_.clear();
+    per_mover_.clear();
+    for (int robot : p_.movers(stance, true)) {
+      if (static_cast<int>(movers_.size()) >= lowest_) break;
+      p_.candidates(stance, robot, weight, cands_);
+      if (cands_.empty()) continue;
+      if (at_once_ > 1 && cands_.size() > 4) cands_.resize(4);
+      movers_.push_back(robot);
+      per_mover_.push_back(cands_);
+    }
+    if (static_cast<int>(movers_.size()) < at_once_) return;
+    combinations(static_cast<int>(movers_.size()), at_once_, combos_);
+    for (const std::vector<int>& combo : combos_) {
+      // The product of the chosen movers' candidates, in odometer order.
+      std::vector<std::size_t> digit(static_cast<std::size_t>(at_once_), 0);
+      while (true) {
+        Stance next = stance;
+        for (int k = 0; k < at_once_; ++k) {
+          const auto m = static_cast<std::size_t>(combo[static_cast<std::size_t>(k)]);
+          next[static_cast<std::size_t>(movers_[m])] =
+              per_mover_[m][digit[static_cast<std::size_t>(k)]].site;
+        }
+        ++tally.generated;
+        offer(id, std::move(next), weight, dead);
+        int k = at_once_ - 1;
+        while (k >= 0) {
+          const auto m = static_cast<std::size_t>(combo[static_cast<std::size_t>(k)]);
+          if (++digit[static_cast<std::size_t>(k)] < per_mover_[m].size()) break;
+          digit[static_cast<std::size_t>(k)] = 0;
+          --k;
+        }
+        if (k < 0) break;
+      }
+    }
+  }
+
+  // Stance \p next as a successor of node \p id (whose stance is in a_), when it is new, not a
+  // known dead end, and the motion to it is valid.
+  void offer(long id, Stance next, double weight, const StanceSet& dead) {
+    if (index_.count(next) != 0 || dead.count(next) != 0) return;
+    space_.set(b_, next);
+    if (!si_->checkMotion(a_, b_)) return;
+    const double g = nodes_[static_cast<std::size_t>(id)].g;
+    const double g2 = opt_.combineCosts(ob::Cost(g), opt_.motionCost(a_, b_)).value();
+    const long nid = static_cast<long>(nodes_.size());
+    nodes_.push_back(Node{next, g2, id});
+    index_.emplace(std::move(next), nid);
+    open_.emplace(g2 + weight * opt_.costToGo(b_, &goal_).value(), nid);
+  }
+
+  [[nodiscard]] std::vector<Stance> pathTo(long found) const {
+    std::vector<Stance> seg;
+    for (long id = found; id > 0; id = nodes_[static_cast<std::size_t>(id)].parent)
+      seg.push_back(nodes_[static_cast<std::size_t>(id)].stance);
+    std::reverse(seg.begin(), seg.end());
+    return seg;
+  }
+
+  const ob::SpaceInformationPtr& si_;
+  const StanceStateSpace& space_;
+  const ClimbProblem& p_;
+  const ob::GoalRegion& goal_;
+  const ob::OptimizationObjective& opt_;
+  const int at_once_;
+  const int lowest_;
+  ob::State* a_;
+  ob::State* b_;
+  std::vector<Node> nodes_;
+  std::unordered_map<Stance, long, StanceHash> index_;
+  using Entry = std::pair<double, long>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  std::vector<char> closed_;
+  std::vector<int> movers_;
+  std::vector<HopCandidate> cands_;
+  std::vector<std::vector<HopCandidate>> per_mover_;
+  std::vector<std::vector<int>> combos_;
+};
+
+// The committed stances as a control path: each step's control is the hop that made it.
+std::shared_ptr<oc::PathControl> controlPath(const ob::SpaceInformationPtr& si,
+                                             const std::vector<Stance>& committed) {
+  const auto* space = si->getStateSpace()->as<StanceStateSpace>();
+  const auto* csi = static_cast<const oc::SpaceInformation*>(si.get());
+  auto path = std::make_shared<oc::PathControl>(si);
+  ob::State* s = si->allocState();
+  oc::Control* u = csi->allocControl();
+  auto* hop = static_cast<HopControlSpace::ControlType*>(u);
+  for (std::size_t k = 0; k < committed.size(); ++k) {
+    space->set(s, committed[k]);
+    if (k + 1 == committed.size()) {
+      path->append(s);
+      break;
+    }
+    hop->count = 0;
+    for (std::size_t r = 0; r < committed[k].size(); ++r) {
+      if (committed[k][r] != committed[k + 1][r]) {
+        hop->robots[static_cast<std::size_t>(hop->count)] = static_cast<int>(r);
+        hop->sites[static_cast<std::size_t>(hop->count)] = committed[k + 1][r];
+        ++hop->count;
+      }
+    }
+    path->append(s, u, csi->getPropagationStepSize());
+  }
+  csi->freeControl(u);
+  si->freeState(s);
+  return path;
 }
 
 }  // namespace
@@ -102,133 +311,43 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   const ClimbProblem& p = space->problem();
   const auto* goal = dynamic_cast<const ob::GoalRegion*>(pdef_->getGoal().get());
   if (!goal) throw ompl::Exception("StanceSearch needs a goal region (StanceGoal)");
-  const ob::OptimizationObjectivePtr opt = pdef_->getOptimizationObjective();
   const ob::State* start_state = pis_.nextStart();
   if (!start_state) {
     reason_ = "no valid start stance";
     return ob::PlannerStatus::INVALID_START;
   }
   reason_.clear();
-  expansions_ = generated_ = 0;
-  const int n = p.robots();
-  const int at_once = p.rules().hop_at_once;
-  const int lowest = std::max({p.rules().lowest_robots, at_once, 1});
-
+  SegmentSearch search(si_, *goal, *pdef_->getOptimizationObjective());
   std::vector<Stance> committed{
       Stance(space->stance(start_state).begin(), space->stance(start_state).end())};
-  std::vector<std::size_t> segment_starts;  // index in committed where each segment began
-  double best_height = p.heightClimbed(committed.front());
-  auto topOf = [&p](const Stance& stance) {
-    double z = -std::numeric_limits<double>::infinity();
-    for (std::uint32_t site : stance) z = std::max(z, p.sites().site(site).position.z());
-    return z;
-  };
-  double top_z = topOf(committed.front());
+  Tally tally;
+  tally.best_height = p.heightClimbed(committed.front());
+  tally.top_z = topOf(p, committed.front());
+  tally.progress = &progress_;
+  tally.goal_height = p.goalHeight();
+  std::vector<std::size_t> segment_starts;         // index in committed where each segment began
+  std::vector<Stance> best_committed = committed;  // the farthest any attempt got
   double horizon = horizon_;
   double weight = weight_;
   int retries = 0;
-  std::vector<Stance> best_committed = committed;  // the farthest any attempt got
   std::string stuck;
-
-  ob::State* a = si_->allocState();
-  ob::State* b = si_->allocState();
-  std::vector<HopCandidate> cands;
-  std::vector<std::vector<HopCandidate>> per_mover;
-  std::vector<std::vector<int>> combos;
-
   bool reached = goal->isSatisfied(start_state);
+  const StanceSet dead;
   while (!reached && !ptc()) {
     const Stance& from = committed.back();
     const double target = horizon > 0.0 ? std::max(0.0, p.stanceToGo(from) - horizon) : 0.0;
-    // Weighted A* from `from` to a stance with at most `target` to go.
-    std::vector<Node> nodes{Node{from, 0.0, -1}};
-    std::unordered_map<Stance, long, StanceHash> index{{from, 0}};
-    using Entry = std::pair<double, long>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-    space->set(a, from);
-    open.emplace(weight * opt->costToGo(a, goal).value(), 0);
-    std::vector<char> closed;
-    long found = -1;
-    std::size_t seg_expansions = 0;
-    while (!open.empty() && !ptc()) {
-      const long id = open.top().second;
-      open.pop();
-      const auto uid = static_cast<std::size_t>(id);
-      if (uid < closed.size() && closed[uid]) continue;
-      if (closed.size() <= uid) closed.resize(uid + 1, 0);
-      closed[uid] = 1;
-      const Stance stance = nodes[uid].stance;
-      const double g = nodes[uid].g;
-      best_height = std::max(best_height, p.heightClimbed(stance));
-      top_z = std::max(top_z, topOf(stance));
-      space->set(a, stance);
-      if (p.stanceToGo(stance) <= target + 1e-12 || goal->isSatisfied(a)) {
-        found = id;
-        break;
-      }
-      if (++seg_expansions > max_expansions_) break;
-      ++expansions_;
-      // The lowest robots that have a move to make (a robot with none is passed over for the
-      // next lowest, so that the others may open the way for it).
-      std::vector<int> movers;
-      per_mover.clear();
-      for (int robot : p.movers(stance, true)) {
-        if (static_cast<int>(movers.size()) >= lowest) break;
-        p.candidates(stance, robot, weight, cands);
-        if (cands.empty()) continue;
-        if (at_once > 1 && cands.size() > 4) cands.resize(4);
-        movers.push_back(robot);
-        per_mover.push_back(cands);
-      }
-      if (static_cast<int>(movers.size()) < at_once) continue;
-      combinations(static_cast<int>(movers.size()), at_once, combos);
-      for (const std::vector<int>& combo : combos) {
-        // The product of the chosen movers' candidates, odometer order.
-        std::vector<std::size_t> digit(static_cast<std::size_t>(at_once), 0);
-        bool empty = false;
-        for (int m : combo) empty = empty || per_mover[static_cast<std::size_t>(m)].empty();
-        if (empty) continue;
-        while (true) {
-          Stance next = stance;
-          for (int k = 0; k < at_once; ++k) {
-            const auto m = static_cast<std::size_t>(combo[static_cast<std::size_t>(k)]);
-            next[static_cast<std::size_t>(movers[m])] =
-                per_mover[m][digit[static_cast<std::size_t>(k)]].site;
-          }
-          ++generated_;
-          if (index.count(next) == 0) {
-            space->set(b, next);
-            if (si_->checkMotion(a, b)) {
-              const double g2 = opt->combineCosts(ob::Cost(g), opt->motionCost(a, b)).value();
-              const long nid = static_cast<long>(nodes.size());
-              nodes.push_back(Node{next, g2, id});
-              index.emplace(std::move(next), nid);
-              open.emplace(g2 + weight * opt->costToGo(b, goal).value(), nid);
-            }
-          }
-          int k = at_once - 1;
-          while (k >= 0) {
-            const auto m = static_cast<std::size_t>(combo[static_cast<std::size_t>(k)]);
-            if (++digit[static_cast<std::size_t>(k)] < per_mover[m].size()) break;
-            digit[static_cast<std::size_t>(k)] = 0;
-            --k;
-          }
-          if (k < 0) break;
-        }
-      }
-    }
-    if (found >= 0) {
-      std::vector<Stance> seg;
-      for (long id = found; id > 0; id = nodes[static_cast<std::size_t>(id)].parent)
-        seg.push_back(nodes[static_cast<std::size_t>(id)].stance);
-      std::reverse(seg.begin(), seg.end());
+    SegmentSearch::Outcome seg =
+        search.run(from, target, weight, max_expansions_, dead, ptc, tally);
+    if (!seg.stances.empty()) {
       segment_starts.push_back(committed.size() - 1);
-      committed.insert(committed.end(), seg.begin(), seg.end());
+      committed.insert(committed.end(), seg.stances.begin(), seg.stances.end());
       if (p.stanceToGo(committed.back()) < p.stanceToGo(best_committed.back())) {
         best_committed = committed;
       }
-      space->set(a, committed.back());
-      reached = goal->isSatisfied(a);
+      ob::ScopedState<> last(si_);
+      space->set(last.get(), committed.back());
+      reached = goal->isSatisfied(last.get());
+      tally.report();
       horizon = horizon_;
       weight = weight_;
       retries = 0;
@@ -238,8 +357,8 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
       stuck = "stopped by the termination condition";
       break;
     }
-    stuck = open.empty() ? "no stance left to expand"
-                         : "gave up after " + std::to_string(max_expansions_) + " expansions";
+    stuck = seg.exhausted ? "no stance left to expand"
+                          : "gave up after " + std::to_string(max_expansions_) + " expansions";
     // Search the segment again greedier (twice the weight: the bound loosens, the search
     // narrows), then back up one segment and search it with twice the horizon.
     if (retries < 2) {
@@ -256,56 +375,36 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     }
     break;
   }
-  si_->freeState(a);
-  si_->freeState(b);
   if (!reached) committed = best_committed;
-  best_height_ = best_height;
-  top_z_ = top_z;
-
-  // The committed stances as a control path: each step's control is the hop that made it.
-  const auto* csi = static_cast<const oc::SpaceInformation*>(si_.get());
-  auto path = std::make_shared<oc::PathControl>(si_);
-  ob::State* s = si_->allocState();
-  oc::Control* u = csi->allocControl();
-  auto* hop = static_cast<HopControlSpace::ControlType*>(u);
-  for (std::size_t k = 0; k < committed.size(); ++k) {
-    space->set(s, committed[k]);
-    if (k + 1 == committed.size()) {
-      path->append(s);
-      break;
-    }
-    hop->count = 0;
-    for (int r = 0; r < n; ++r) {
-      const auto rs = static_cast<std::size_t>(r);
-      if (committed[k][rs] != committed[k + 1][rs]) {
-        hop->robots[static_cast<std::size_t>(hop->count)] = r;
-        hop->sites[static_cast<std::size_t>(hop->count)] = committed[k + 1][rs];
-        ++hop->count;
-      }
-    }
-    path->append(s, u, csi->getPropagationStepSize());
-  }
-  csi->freeControl(u);
-  space->set(s, committed.back());
-  const double difference = goal->distanceGoal(s);
-  si_->freeState(s);
+  expansions_ = tally.expansions;
+  generated_ = tally.generated;
+  best_height_ = tally.best_height;
+  top_z_ = tally.top_z;
   last_path_ = committed;
-  if (!reached) {
-    const RejectionLog& log = p.rejections();
-    auto most = std::max_element(log.begin(), log.end(),
-                                 [](const auto& x, const auto& y) { return x.second < y.second; });
-    reason_ = "stuck at height " + formatNumber(best_height, 4) + " m of " +
-              formatNumber(p.goalHeight(), 4) + " (" + (stuck.empty() ? "stopped" : stuck) + ")";
-    if (most != log.end()) {
-      reason_ +=
-          "; most rejected: " + most->first + " (" + std::to_string(most->second) + " times)";
-    }
-  }
+  if (!reached) reason_ = stuckReason(p, stuck);
   if (committed.size() > 1 || reached) {
-    pdef_->addSolutionPath(path, !reached, reached ? 0.0 : difference, getName());
+    auto path = controlPath(si_, committed);
+    ob::ScopedState<> last(si_);
+    space->set(last.get(), committed.back());
+    const double difference = reached ? 0.0 : goal->distanceGoal(last.get());
+    pdef_->addSolutionPath(path, !reached, difference, getName());
     return {true, !reached};
   }
   return ob::PlannerStatus::TIMEOUT;
+}
+
+std::string StanceSearchPlanner::stuckReason(const ClimbProblem& p,
+                                             const std::string& stuck) const {
+  std::string why = "stuck at height " + formatNumber(best_height_, 4) + " m of " +
+                    formatNumber(p.goalHeight(), 4) + " (" + (stuck.empty() ? "stopped" : stuck) +
+                    ")";
+  const RejectionLog& log = p.rejections();
+  auto most = std::max_element(log.begin(), log.end(),
+                               [](const auto& x, const auto& y) { return x.second < y.second; });
+  if (most != log.end()) {
+    why += "; most rejected: " + most->first + " (" + std::to_string(most->second) + " times)";
+  }
+  return why;
 }
 
 void StanceSearchPlanner::getPlannerData(ob::PlannerData& data) const {

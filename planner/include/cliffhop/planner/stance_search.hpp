@@ -13,12 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "cliffhop/core/progress.hpp"
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/hop_cost_model.hpp"
 #include "cliffhop/planner/scenario.hpp"
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
+#include "cliffhop/planner/start_stance.hpp"
 
 namespace cliffhop::planner {
 
@@ -76,13 +78,14 @@ struct SearchResult {
 
 /// Search for stances from \p start until every robot's site is \p goal_height [m] above the
 /// start's lowest site (along the coarse route on a real cliff). \p stop, when given, ends the
-/// search early when it returns true. Throws InputError for options out of range or an
-/// unknown planner.
+/// search early when it returns true; \p progress hears of the height reached and the stances
+/// expanded (stance-search). Throws InputError for options out of range or an unknown planner.
 [[nodiscard]] SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
                                          const HopCostModel& costs,
                                          const std::vector<std::uint32_t>& start,
                                          double goal_height, const SearchOptions& options,
-                                         const std::function<bool()>& stop = {});
+                                         const std::function<bool()>& stop = {},
+                                         const ProgressFn& progress = {});
 
 /// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass;
 /// the hops of one step start together, the next step when the last of them has landed.
@@ -91,14 +94,34 @@ struct SearchResult {
                                         const std::string& planner_name,
                                         const std::string& objective_name);
 
+/// Hops planClimb bans and plans round before it gives up.
+inline constexpr int kMaxRepairs = 100;
+
 /// Search and solve: searchStances, then every hop of its path solved exactly
 /// (planFromSearch's hops); a hop that cannot be solved is banned and the search goes on
 /// from the stance before it, up to \p max_repairs times. The plan's totals count every hop;
-/// its goal is \p goal_height above \p start's lowest site throughout.
+/// its goal is \p goal_height above \p start's lowest site throughout. \p progress hears of the
+/// search and then of the exact hops solved.
 [[nodiscard]] PlanResult planClimb(const Scenario& scenario, const SiteSource& sites,
                                    const HopCostModel& costs,
                                    const std::vector<std::uint32_t>& start, double goal_height,
                                    const SearchOptions& options, const std::string& objective_name,
-                                   int max_repairs = 100);
+                                   int max_repairs = kMaxRepairs, const ProgressFn& progress = {});
+
+/// Start places planFromStarts tries before it answers that there is no route.
+inline constexpr int kStartsTried = 3;
+
+/// The climb from the foot of the cliff: planClimb from the start stance findStartStance finds
+/// with \p start_search; when the search from it finds no route, again from the next start at
+/// least start_search.avoid_radius_m from those tried, up to \p starts of them (a start in a
+/// pocket of the rock, its arcs blocked all round, says nothing of the wall a few metres
+/// along). The answer is the first plan that reaches the goal or stops for another reason (the
+/// time limit, hops that cannot be solved), else the attempt that climbed highest;
+/// invalid_start when no start stance stands.
+[[nodiscard]] PlanResult planFromStarts(const Scenario& scenario, const SiteSource& sites,
+                                        const HopCostModel& costs, double goal_height,
+                                        const SearchOptions& options, StartSearch start_search,
+                                        const std::string& objective_name,
+                                        int starts = kStartsTried, const ProgressFn& progress = {});
 
 }  // namespace cliffhop::planner

@@ -26,6 +26,11 @@ struct StartSearch {
   double shift_max_m{0.0};
   double shift_step_m{0.25};  ///< spacing of the moves tried [m]
   double shift_band_m{5.0};   ///< height of the foot searched when shift_max_m is 0 [m]
+  /// Moves of the layout to stay away from, frame W [m]: the places of starts already tried, so
+  /// that the next start is elsewhere. A move within avoid_radius_m of one of them (in x and
+  /// z) is not tried.
+  std::vector<Eigen::Vector3d> avoid_W{};
+  double avoid_radius_m{3.0};  ///< [m]
   StanceOptions stance{};
 };
 

@@ -16,8 +16,11 @@
 /// HopControlSpace: the solution is a control::PathControl whose controls are the hops.
 
 #include <string>
+#include <utility>
 
 #include <ompl/base/Planner.h>
+
+#include "cliffhop/core/progress.hpp"
 
 #include "cliffhop/planner/ompl/stance_state_space.hpp"
 
@@ -45,6 +48,10 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   void setMaxExpansions(unsigned int n) { max_expansions_ = n; }
   [[nodiscard]] unsigned int getMaxExpansions() const { return max_expansions_; }
 
+  /// Told of the climb as the search goes: the share of the goal height the lowest robot has
+  /// reached, and "12.3 of 50 m, 4512 stances expanded".
+  void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
+
   /// Why the last solve did not reach the goal (empty when it did).
   [[nodiscard]] const std::string& lastReason() const { return reason_; }
   /// Stances expanded and successors checked by the last solve.
@@ -60,11 +67,14 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   double horizon_{4.0};
   unsigned int max_expansions_{20000};
   std::string reason_;
+  ProgressFn progress_;
   std::size_t expansions_{0};
   std::size_t generated_{0};
   double best_height_{0.0};
   double top_z_{0.0};
   void freeDataStates() const;
+  // Why the solve stopped short: where, the search's own \p stuck, the commonest refusal.
+  [[nodiscard]] std::string stuckReason(const ClimbProblem& p, const std::string& stuck) const;
 
   std::vector<std::vector<std::uint32_t>> last_path_;
   mutable std::vector<ompl::base::State*> data_states_;  // handed to PlannerData
