@@ -41,6 +41,64 @@ void prepareOutDir(const fs::path& dir) {
   }
 }
 
+/// Every figure's CSV and the comparison table's, written into \p dir; their names.
+nlohmann::ordered_json writeCsvFiles(const fs::path& dir, const Reproduction& r) {
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const Figure& f : r.figures) {
+    for (const Dataset& d : f.data) {
+      writeTextFileAtomically(dir / d.file, datasetCsv(d));
+      files.push_back(d.file);
+    }
+  }
+  {
+    Dataset t;
+    t.file = "table.csv";
+    t.columns = {"figure", "quantity", "paper", "ours", "difference", "why"};
+    for (const Comparison& c : r.table) {
+      t.rows.push_back({c.figure, c.quantity, c.paper, c.ours, c.difference, c.why});
+    }
+    writeTextFileAtomically(dir / t.file, datasetCsv(t));
+    files.push_back(t.file);
+  }
+  return files;
+}
+
+/// The `--json` summary: where the report is, each figure's CSVs and findings, the table.
+void printReproduceJson(const Reproduction& r, const fs::path& dir,
+                        const nlohmann::ordered_json& files, const nlohmann::ordered_json& table,
+                        bool quick, std::uint64_t seed, double seconds) {
+  nlohmann::ordered_json j;
+  j["out_dir"] = dir.string();
+  j["index_html"] = (dir / "index.html").string();
+  j["quick"] = quick;
+  j["seed"] = seed;
+  j["figures"] = nlohmann::ordered_json::array();
+  for (const Figure& f : r.figures) {
+    nlohmann::ordered_json jf;
+    jf["id"] = f.id;
+    jf["label"] = f.label;
+    jf["title"] = f.title;
+    jf["csv"] = nlohmann::ordered_json::array();
+    for (const Dataset& d : f.data) jf["csv"].push_back(d.file);
+    jf["findings"] = f.findings;
+    j["figures"].push_back(std::move(jf));
+  }
+  j["files"] = files;
+  j["table"] = table;
+  j["wall_time_s"] = seconds;
+  printJson(j);
+}
+
+/// The text summary: the report's page and the table of the paper's values against ours.
+void printReproduceTable(const Reproduction& r, const fs::path& dir, double seconds) {
+  std::cout << "Reproduction of Kalita & Thangavelautham (" << r.figures.size() << " figures, "
+            << r.table.size() << " compared values) in " << formatNumber(seconds, 3)
+            << " s: " << (dir / "index.html").string() << "\n\n";
+  Table t({"figure", "quantity", "paper", "ours", "difference"});
+  for (const Comparison& c : r.table) t.add({c.figure, c.quantity, c.paper, c.ours, c.difference});
+  t.print(std::cout, 48);
+}
+
 }  // namespace
 
 Runner addReproduceCommand(CLI::App& app) {
@@ -114,23 +172,7 @@ Runner addReproduceCommand(CLI::App& app) {
     std::cerr << "[" << steps_total << "/" << steps_total << "] writing "
               << (dir / "index.html").string() << " and the CSVs (" << formatNumber(elapsed(), 3)
               << " s)" << std::endl;
-    nlohmann::ordered_json files = nlohmann::ordered_json::array();
-    for (const Figure& f : r.figures) {
-      for (const Dataset& d : f.data) {
-        writeTextFileAtomically(dir / d.file, datasetCsv(d));
-        files.push_back(d.file);
-      }
-    }
-    {
-      Dataset t;
-      t.file = "table.csv";
-      t.columns = {"figure", "quantity", "paper", "ours", "difference", "why"};
-      for (const Comparison& c : r.table) {
-        t.rows.push_back({c.figure, c.quantity, c.paper, c.ours, c.difference, c.why});
-      }
-      writeTextFileAtomically(dir / t.file, datasetCsv(t));
-      files.push_back(t.file);
-    }
+    const nlohmann::ordered_json files = writeCsvFiles(dir, r);
     nlohmann::ordered_json data = reportJson(r);
     const double seconds = elapsed();
     data["meta"]["wall_time_s"] = seconds;
@@ -138,34 +180,9 @@ Runner addReproduceCommand(CLI::App& app) {
                  "cliffhop reproduce: Kalita & Thangavelautham, Multirobot Cliff Climbing", data);
 
     if (o->common.json) {
-      nlohmann::ordered_json j;
-      j["out_dir"] = dir.string();
-      j["index_html"] = (dir / "index.html").string();
-      j["quick"] = o->quick;
-      j["seed"] = o->seed;
-      j["figures"] = nlohmann::ordered_json::array();
-      for (const Figure& f : r.figures) {
-        nlohmann::ordered_json jf;
-        jf["id"] = f.id;
-        jf["label"] = f.label;
-        jf["title"] = f.title;
-        jf["csv"] = nlohmann::ordered_json::array();
-        for (const Dataset& d : f.data) jf["csv"].push_back(d.file);
-        jf["findings"] = f.findings;
-        j["figures"].push_back(std::move(jf));
-      }
-      j["files"] = files;
-      j["table"] = data["table"];
-      j["wall_time_s"] = seconds;
-      printJson(j);
+      printReproduceJson(r, dir, files, data["table"], o->quick, o->seed, seconds);
     } else {
-      std::cout << "Reproduction of Kalita & Thangavelautham (" << r.figures.size() << " figures, "
-                << r.table.size() << " compared values) in " << formatNumber(seconds, 3)
-                << " s: " << (dir / "index.html").string() << "\n\n";
-      Table t({"figure", "quantity", "paper", "ours", "difference"});
-      for (const Comparison& c : r.table)
-        t.add({c.figure, c.quantity, c.paper, c.ours, c.difference});
-      t.print(std::cout, 48);
+      printReproduceTable(r, dir, seconds);
     }
     return int{kExitOk};
   };

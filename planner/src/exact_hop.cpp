@@ -28,7 +28,8 @@ hop::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
 
 std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
                                         std::uint32_t from, std::uint32_t to, double mass,
-                                        double start_time, std::string& why) {
+                                        double start_time, std::string& why, HopRefusal* refusal) {
+  if (refusal) *refusal = HopRefusal::none;
   const double r = s.robot.radius();
   hop::HopRequest req = scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
   req.terrain = sites.clearance();
@@ -46,6 +47,7 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
   if (hop.status != hop::HopStatus::kOptimal) {
     why = "robot " + std::to_string(robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) + ", " +
           formatNumber(p.z(), 4) + ") cannot be made: " + hop.reason;
+    if (refusal) *refusal = HopRefusal::unsolved;
     return std::nullopt;
   }
   const double left = s.robot.propellant - (s.robot.mass - mass);
@@ -53,6 +55,7 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
     why = "robot " + std::to_string(robot + 1) + " has " + formatNumber(left * 1000.0, 4) +
           " g of propellant left, its next hop needs " + formatNumber(hop.propellant * 1000.0, 4) +
           " g";
+    if (refusal) *refusal = HopRefusal::out_of_propellant;
     return std::nullopt;
   }
   PlannedHop ph;

@@ -36,13 +36,21 @@ constexpr int kExactHopIpoptIterations = 60;
 [[nodiscard]] hop::HopRequest scenarioHop(const Scenario& scenario, const Eigen::Vector3d& start_W,
                                           const Eigen::Vector3d& target_W, double mass = 0.0);
 
+/// Why solveExactHop made no hop.
+enum class HopRefusal {
+  none,               ///< the hop was made
+  unsolved,           ///< no optimiser found the hop
+  out_of_propellant,  ///< the hop needs more propellant than the robot has left
+};
+
 /// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
-/// [kg], starting at \p start_time [s]. Nothing, with \p why set, when the hop cannot be made
-/// or needs more propellant than the robot has left.
+/// [kg], starting at \p start_time [s]. Nothing, with \p why set (and \p refusal, when
+/// given), when the hop cannot be made or needs more propellant than the robot has left.
 [[nodiscard]] std::optional<PlannedHop> solveExactHop(const Scenario& scenario,
                                                       const SiteSource& sites, int robot,
                                                       std::uint32_t from, std::uint32_t to,
                                                       double mass, double start_time,
-                                                      std::string& why);
+                                                      std::string& why,
+                                                      HopRefusal* refusal = nullptr);
 
 }  // namespace cliffhop::planner
