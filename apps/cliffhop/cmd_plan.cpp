@@ -152,7 +152,10 @@ void printJsonSummary(const planner::PlanResult& r, const nlohmann::ordered_json
       band.push_back((*nr.blocked_z_m)[0]);
       band.push_back((*nr.blocked_z_m)[1]);
     }
-    j["no_route"] = {{"highest_m", nr.highest_m}, {"reason", nr.reason}, {"blocked_z_m", band}};
+    j["no_route"] = {{"highest_m", nr.highest_m},
+                     {"cause", planner::toString(nr.cause)},
+                     {"reason", nr.reason},
+                     {"blocked_z_m", band}};
   } else {
     j["no_route"] = nullptr;
   }

@@ -10,6 +10,20 @@
 #include "cliffhop/planner/scenario_io.hpp"
 
 namespace cliffhop::planner {
+
+const char* toString(NoRouteCause cause) noexcept {
+  switch (cause) {
+    case NoRouteCause::goal_above_sites:
+      return "goal_above_sites";
+    case NoRouteCause::sites_end:
+      return "sites_end";
+    case NoRouteCause::bare_rock:
+      return "bare_rock";
+    case NoRouteCause::refused_moves:
+      return "refused_moves";
+  }
+  return "refused_moves";
+}
 namespace {
 
 constexpr int kSchema = 1;

@@ -1,7 +1,9 @@
 #include "cliffhop/planner/stance_checker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
+#include <string>
 #include <utility>
 
 #include "cliffhop/core/format.hpp"
@@ -40,7 +42,44 @@ const char* toString(StanceCode code) noexcept {
   return "valid";
 }
 
+const char* describe(StanceCode code) noexcept {
+  switch (code) {
+    case StanceCode::kValid:
+      return "a valid stance";
+    case StanceCode::kUnusableSite:
+      return "a robot on a site it cannot grip";
+    case StanceCode::kRobotsOverlap:
+      return "two robots overlapping";
+    case StanceCode::kTetherOverStretched:
+      return "two robots farther apart than their tether reaches (tethers.max_length_m)";
+    case StanceCode::kEquilibriumOverStretched:
+      return "a tether stretched beyond tethers.max_length_m in equilibrium";
+    case StanceCode::kStaticsFailed:
+      return "no equilibrium of the formation found";
+    case StanceCode::kAnchorOverloaded:
+      return "a grip overloaded in equilibrium";
+    case StanceCode::kContingencyAnchorOverloaded:
+      return "a grip that lets go if the hopping robots fail to grip";
+    case StanceCode::kContingencyOverStretched:
+      return "a tether stretched beyond tethers.max_length_m if the hopping robots fail to grip";
+    case StanceCode::kContingencyNoEquilibrium:
+      return "no equilibrium if the hopping robots fail to grip";
+    case StanceCode::kCatchFailed:
+      return "a fall the tethers do not catch";
+    case StanceCode::kCatchAnchorOverloaded:
+      return "a grip pulled off by the snatch of a fall";
+  }
+  return "a valid stance";
+}
+
 namespace {
+
+// "the tether from the hub to robot 2", "the tether between robots 1 and 3".
+std::string tetherName(const std::array<int, 2>& e) {
+  if (e[0] == 0 || e[1] == 0)
+    return "the tether from the hub to robot " + std::to_string(e[0] + e[1]);
+  return "the tether between robots " + std::to_string(e[0]) + " and " + std::to_string(e[1]);
+}
 
 StanceVerdict rejected(StanceCode code, std::string reason) {
   StanceVerdict v;
@@ -95,6 +134,16 @@ StanceVerdict StanceChecker::check(std::span<const std::uint32_t> stance, double
 
   const formation::StaticsSolution eq =
       formation::solveStatics(net, formation::allRobots(n), mass, g);
+  if (eq.status == formation::StaticsStatus::kOverStretched && !eq.over_stretched.empty()) {
+    const std::array<int, 2>& e = net.edges()[eq.over_stretched.front()];
+    const double length =
+        (eq.nodes[static_cast<std::size_t>(e[0])] - eq.nodes[static_cast<std::size_t>(e[1])])
+            .norm();
+    return rejected(StanceCode::kEquilibriumOverStretched,
+                    "in equilibrium " + tetherName(e) + " is " + formatNumber(length, 4) +
+                        " m long, beyond tethers.max_length_m (" +
+                        formatNumber(scenario_.tethers.max_length) + " m)");
+  }
   if (eq.status != formation::StaticsStatus::kConverged) {
     return rejected(eq.status == formation::StaticsStatus::kOverStretched
                         ? StanceCode::kEquilibriumOverStretched

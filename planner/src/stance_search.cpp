@@ -142,9 +142,11 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
   }
   if (!std::isfinite(next)) {
     nr.blocked_z_m = std::array<double, 2>{top_z, goal_z};
+    nr.cause = NoRouteCause::sites_end;
     nr.reason = "the usable grip sites end at z = " + formatNumber(top_z, 4) + " m, below the goal";
   } else if (next - top_z > reach) {
     nr.blocked_z_m = std::array<double, 2>{top_z, next};
+    nr.cause = NoRouteCause::bare_rock;
     nr.reason = "bare rock: no usable grip site from z = " + formatNumber(top_z, 4) + " to " +
                 formatNumber(next, 4) + " m, beyond a hop's reach (" + formatNumber(reach, 3) +
                 " m)";
@@ -280,8 +282,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     out.reason = "the goal (z = " + formatNumber(goal_z, 4) +
                  " m) is above the highest usable grip site of the terrain (z = " +
                  formatNumber(top_site, 4) + " m)";
-    out.no_route =
-        NoRoute{top_site - lowest(start), out.reason, std::array<double, 2>{top_site, goal_z}};
+    out.no_route = NoRoute{top_site - lowest(start), out.reason,
+                           std::array<double, 2>{top_site, goal_z}, NoRouteCause::goal_above_sites};
     plan.computeTotals();
     return out;
   }
@@ -374,6 +376,8 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
                                        r.no_route->highest_m > best.no_route->highest_m + 1e-9);
     if (r.status != PlanStatus::no_route || higher) best = std::move(r);
     if (best.status != PlanStatus::no_route) break;
+    // A goal above every usable site is out of reach from anywhere.
+    if (best.no_route && best.no_route->cause == NoRouteCause::goal_above_sites) break;
     start_search.avoid_W.push_back(start.shift_W);
   }
   if (best.status == PlanStatus::no_route && tried > 1) {

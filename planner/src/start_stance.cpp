@@ -83,6 +83,39 @@ std::optional<std::uint32_t> nearestAlongWall(const SiteSource& sites, double x,
   return best;
 }
 
+// Where the layout lies outside the usable rock, when it does: "below the foot of the terrain
+// (its lowest usable grip site is at z = 0.05 m)"; empty when it overlaps the rock.
+std::string outsideTheRock(const Scenario& s, const SiteSource& sites, double radius) {
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, z_lo = x_lo, z_hi = -x_lo;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const PlannerSite& site = sites.site(i);
+    if (!site.usable) continue;
+    x_lo = std::min(x_lo, site.position.x());
+    x_hi = std::max(x_hi, site.position.x());
+    z_lo = std::min(z_lo, site.position.z());
+    z_hi = std::max(z_hi, site.position.z());
+  }
+  if (!std::isfinite(z_lo)) return "the terrain has no usable grip site";
+  const auto all = [&](auto outside) {
+    return std::all_of(s.formation.positions.begin(), s.formation.positions.end(), outside);
+  };
+  if (all([&](const Eigen::Vector3d& p) { return p.z() < z_lo - radius; })) {
+    return "the layout lies below the foot of the terrain (its lowest usable grip site is at z = " +
+           formatNumber(z_lo, 4) + " m)";
+  }
+  if (all([&](const Eigen::Vector3d& p) { return p.z() > z_hi + radius; })) {
+    return "the layout lies above the terrain's highest usable grip site (z = " +
+           formatNumber(z_hi, 4) + " m)";
+  }
+  if (all([&](const Eigen::Vector3d& p) {
+        return p.x() < x_lo - radius || p.x() > x_hi + radius;
+      })) {
+    return "the layout lies beside the terrain (its usable grip sites span x = " +
+           formatNumber(x_lo, 4) + " to " + formatNumber(x_hi, 4) + " m)";
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string wallPointText(const Eigen::Vector3d& p) {
@@ -143,7 +176,7 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
     const StanceVerdict v = checker.check(stance, s.robot.mass, 0);
     if (!v.valid()) {
       why = v.reason;
-      ++failures[toString(v.code)];
+      ++failures[describe(v.code)];
       return false;
     }
     out.sites = std::move(stance);
@@ -165,6 +198,9 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
   }
   out.reason = as_placed.empty() ? "no valid start stance away from the places already tried"
                                  : "no valid start stance: where the layout stands, " + as_placed;
+  if (const std::string outside = outsideTheRock(s, sites, o.site_radius_m); !outside.empty()) {
+    out.reason += " (" + outside + ")";
+  }
   auto most = std::max_element(failures.begin(), failures.end(),
                                [](const auto& a, const auto& b) { return a.second < b.second; });
   if (out.tried > 1 && most != failures.end()) {

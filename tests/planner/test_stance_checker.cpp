@@ -103,7 +103,13 @@ TEST(StanceChecker, AHubThatCannotReachEveryRobotIsEquilibriumOverStretched) {
   s.stance[3] = *s.sites.nearestUsable(Eigen::Vector3d(-1.0, 0, -1.0), 0.01);
   const StanceVerdict v = StanceChecker(s.scenario, s.sites).check(s.stance, 3.0, 0);
   EXPECT_EQ(v.code, StanceCode::kEquilibriumOverStretched);
-  EXPECT_EQ(v.reason, "equilibrium: over_stretched");
+  // The hub sits between robots 1 and 4: some tether from it is longer than its stop.
+  EXPECT_THAT(v.reason, ::testing::MatchesRegex(
+                            "in equilibrium the tether from the hub to robot [1-4] is [0-9.]+ m "
+                            "long, beyond tethers\\.max_length_m \\(2\\.5 m\\)"));
+  const std::size_t at = v.reason.find(" is ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stod(v.reason.substr(at + 4)), 2.5);
 }
 
 TEST(StanceChecker, AWeakGripIsAnchorOverloadedInEquilibrium) {

@@ -96,7 +96,17 @@ inline constexpr Choice<PlanStatus> kPlanStatusNames[] = {
     {"unsolved_hops", PlanStatus::unsolved_hops},
 };
 
-/// The outcome of a planner.
+/// What stops a climb that has no route.
+enum class NoRouteCause {
+  goal_above_sites,  ///< the goal is above every usable grip site (known without a search)
+  sites_end,         ///< no usable grip site above the highest grip reached, below the goal
+  bare_rock,         ///< bare rock beyond a hop's reach above the highest grip reached
+  refused_moves,     ///< usable rock within reach, but the formation's rules refuse the moves
+};
+
+/// "goal_above_sites", "sites_end", "bare_rock" or "refused_moves".
+[[nodiscard]] const char* toString(NoRouteCause cause) noexcept;
+
 /// The evidence of a climb with no route: how high the formation got and what stopped it.
 struct NoRoute {
   /// The highest any robot of the formation gripped, over every stance the search reached,
@@ -109,8 +119,10 @@ struct NoRoute {
   /// reached to the lowest usable site above it, when that is beyond a hop's reach; nothing
   /// when usable rock is within reach and a rule of the formation, not the rock, stops it.
   std::optional<std::array<double, 2>> blocked_z_m;
+  NoRouteCause cause{NoRouteCause::refused_moves};
 };
 
+/// The outcome of a planner.
 struct PlanResult {
   PlanStatus status{PlanStatus::no_route};
   std::string reason;  ///< when not solved: where the planner stopped and why

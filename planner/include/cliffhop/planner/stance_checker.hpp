@@ -48,6 +48,9 @@ enum class StanceCode {
 /// "contingency_no_equilibrium", "catch_failed", "catch_anchor_overloaded".
 [[nodiscard]] const char* toString(StanceCode code) noexcept;
 
+/// What \p code means, for people: "a tether stretched beyond max_length_m in equilibrium".
+[[nodiscard]] const char* describe(StanceCode code) noexcept;
+
 /// Whether \p code is a failure of the contingency: of the hopping robots' failing to grip,
 /// in statics or in the dynamic catch.
 [[nodiscard]] constexpr bool isContingency(StanceCode code) noexcept {
