@@ -36,6 +36,15 @@ add_executable(climb_cliff climb_cliff.cpp)
 target_link_libraries(climb_cliff PRIVATE cliffhop::cliffhop nlohmann_json::nlohmann_json
   cliffhop::build_flags)
 
+# How general the planner is: a grid of climbs (bodies, formations, cliffs, scans, an
+# overhang) planned by the entry point and simulated, one table (benchmarks/suite runs it;
+# docs/planner.md, "How general the planner is"). The walls from point clouds are imported by
+# cliffhop::terrain, which the entry point does not cover.
+add_executable(suite suite.cpp)
+target_link_libraries(suite PRIVATE cliffhop::cliffhop cliffhop::terrain
+  nlohmann_json::nlohmann_json cliffhop::build_flags)
+target_compile_definitions(suite PRIVATE CLIFFHOP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 # benchmarks/run's table on a few tiny real runs (benchmarks/test_table.sh): its sections, rows
 # and ratio columns, never its values. Uses the planner_arena test's logs when that has run.
 add_test(NAME benchmarks_table
