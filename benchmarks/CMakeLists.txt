@@ -45,6 +45,14 @@ target_link_libraries(suite PRIVATE cliffhop::cliffhop cliffhop::terrain
   nlohmann_json::nlohmann_json cliffhop::build_flags)
 target_compile_definitions(suite PRIVATE CLIFFHOP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
+# suite --quick on its eight small cases (benchmarks/test_suite.sh): the table's columns and
+# rows against its JSON, every case ended in one of the outcomes, the arguments it refuses;
+# never the outcomes themselves. The timeout is a guard, not a target.
+add_test(NAME benchmarks_suite
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_suite.sh $<TARGET_FILE:suite>
+          ${CMAKE_CURRENT_BINARY_DIR}/suite-test)
+set_tests_properties(benchmarks_suite PROPERTIES TIMEOUT 600)
+
 # benchmarks/run's table on a few tiny real runs (benchmarks/test_table.sh): its sections, rows
 # and ratio columns, never its values. Uses the planner_arena test's logs when that has run.
 add_test(NAME benchmarks_table
