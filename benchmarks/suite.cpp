@@ -115,8 +115,8 @@ std::string terrainLabel(const Case& c) {
       }
       if (c.scan.bare) {
         const auto& b = *c.scan.bare;
-        s += ", bare " + size(b[1] - b[0], b[3] - b[2]) + " m at x " + formatNumber(b[0]) + "-" +
-             formatNumber(b[1]) + " z " + formatNumber(b[2]) + "-" + formatNumber(b[3]);
+        s += ", bare " + size(b[1] - b[0], b[3] - b[2]) + " m at x " + formatNumber(b[0]) + ".." +
+             formatNumber(b[1]) + " z " + formatNumber(b[2]) + ".." + formatNumber(b[3]);
       }
       return s;
     }
@@ -204,7 +204,7 @@ std::vector<Case> fullSuite() {
   }
   // Walls imported from point clouds, 20 m x 40 m, to 30 m: a bare patch 13 m x 4 m on the
   // left (the way up is round it, on the right), the same on the right, a band of bare rock
-  // across the whole wall (no way through), and no patch.
+  // across the whole wall and beyond its jittered edges (no way through), and no patch.
   cases.push_back(scanCase("scan/bare-left", 20.0, 40.0, std::array{0.0, 13.0, 10.0, 14.0}, 30.0));
   cases.push_back(scanCase("scan/bare-right", 20.0, 40.0, std::array{7.0, 20.0, 10.0, 14.0}, 30.0));
   cases.push_back(scanCase("scan/bare-band", 20.0, 40.0, std::array{-1.0, 21.0, 10.0, 14.0}, 30.0));
