@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 
 #include "cliffhop/core/enclosing_ball.hpp"
@@ -296,20 +298,31 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance, boo
   return order;
 }
 
-bool ClimbProblem::arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+bool ClimbProblem::arcClear(std::uint32_t from, std::uint32_t to) const {
   if (!clearance_) return true;  // the flat wall: the hop optimiser keeps off it
-  const double need = scenario_.robot.radius() - rules_.arc_allowance;
+  const double r = scenario_.robot.radius();
+  const Eigen::Vector3d a = sites_.robotCentre(from, r), b = sites_.robotCentre(to, r);
+  const double need = r - rules_.arc_allowance;
   const Eigen::Vector3d d = b - a;
   const int samples = std::max(3, static_cast<int>(std::ceil(d.norm() / 0.1)));
-  for (int j = 1; j < samples; ++j) {
-    const double s = static_cast<double>(j) / samples;
-    if (s < 0.15 || s > 0.85) continue;  // the ends touch the wall
-    // The chord between the centres: a screen, not the flight. (The coast's own shape, a
-    // throw topping out at the target, refuses most hops up this relief that the exact hop
-    // then makes by shaping its burn; the exact hop's clearance constraints decide.)
-    if ((*clearance_)(a + s * d, nullptr) < need) return false;
+  // Away from the rock: the mean of the ends' outward normals.
+  Eigen::Vector3d out = sites_.site(from).normal + sites_.site(to).normal;
+  out = out.norm() > 1e-9 ? out.normalized() : Eigen::Vector3d::Zero();
+  // The chord between the centres, then arcs bowed away from the rock by up to arc_bulge: a
+  // screen, not the flight. (The coast's own shape, a throw topping out at the target, refuses
+  // most hops up rough rock that the exact hop then makes by shaping its burn; the exact hop's
+  // clearance constraints decide.)
+  for (const double bow : {0.0, 0.5 * rules_.arc_bulge, rules_.arc_bulge}) {
+    bool clear = true;
+    for (int j = 1; j < samples && clear; ++j) {
+      const double t = static_cast<double>(j) / samples;
+      if (t < 0.15 || t > 0.85) continue;  // the ends touch the wall
+      clear = (*clearance_)(a + t * d + 4.0 * t * (1.0 - t) * bow * out, nullptr) >= need;
+    }
+    if (clear) return true;
+    if (!(rules_.arc_bulge > 0.0)) break;
   }
-  return true;
+  return false;
 }
 
 bool ClimbProblem::banned(std::uint32_t from, std::uint32_t to) const {
@@ -333,8 +346,7 @@ std::optional<HopCost> ClimbProblem::hop(std::uint32_t from, std::uint32_t to,
     if (why) *why = "no hop of the cost table lands there";
     return std::nullopt;
   }
-  const double r = scenario_.robot.radius();
-  if (!arcClear(sites_.robotCentre(from, r), sites_.robotCentre(to, r))) {
+  if (!arcClear(from, to)) {
     if (why) *why = "the hop's arc hits the terrain";
     return std::nullopt;
   }
@@ -349,7 +361,6 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
                                               std::size_t keep) const {
   FromSite out;
   const Eigen::Vector3d& p_from = sites_.site(from).position;
-  const double r = scenario_.robot.radius();
   std::vector<std::uint32_t> near;
   sites_.near(p_from, rules_.reach, near);
   std::size_t unusable = 0, backwards = 0, uncosted = 0, blocked = 0;
@@ -381,7 +392,7 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
   std::size_t kept = 0;
   std::size_t j = 0;
   for (; j < all.size() && kept < keep; ++j) {
-    if (arcClear(sites_.robotCentre(from, r), sites_.robotCentre(all[j].site, r))) {
+    if (arcClear(from, all[j].site)) {
       all[kept++] = all[j];
     } else {
       ++blocked;

@@ -1,6 +1,8 @@
 #include "cliffhop/planner/stance_search.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -37,6 +39,62 @@ struct Wall {
     start = layoutStance(scenario, sites, 0.05, why);
   }
 };
+
+// The flat wall y = 0 with a ridge across it: a half-cylinder of \p ridge_m radius along x at
+// height \p z_m, so that the rock stands out to y = ridge_m there. The sites under the ridge
+// are unusable.
+class RidgeWall final : public SiteSource {
+ public:
+  RidgeWall(double ridge_m, double z_m, double x1_m)
+      : wall_(-1.0, x1_m, -0.2, z_m + 3.0, 0.05, formation::GripCapacity::isotropic(45.0, 0.1)),
+        ridge_(ridge_m),
+        z_(z_m) {
+    for (std::size_t i = 0; i < wall_.size(); ++i) {
+      PlannerSite site = wall_.site(i);
+      site.usable = std::abs(site.position.z() - z_) >= ridge_;
+      sites_.push_back(site);
+    }
+  }
+  [[nodiscard]] std::size_t size() const override { return sites_.size(); }
+  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
+  void near(const Eigen::Vector3d& p, double radius,
+            std::vector<std::uint32_t>& out) const override {
+    wall_.near(p, radius, out);
+  }
+  [[nodiscard]] std::optional<SignedDistance> clearance() const override {
+    return [this](const Eigen::Vector3d& p, Eigen::Vector3d*) {
+      return std::min(p.y(), std::hypot(p.y(), p.z() - z_) - ridge_);
+    };
+  }
+
+ private:
+  FlatWallSites wall_;
+  std::vector<PlannerSite> sites_;
+  double ridge_, z_;
+};
+
+TEST(StanceSearch, AnArcBowedAwayFromARidgeClearsItWhereTheChordDoesNot) {
+  // From z = 1.9 to 3.1 m over a ridge standing 0.2 m out at z = 2.5 m: the chord between the
+  // robot centres (0.15 m off the wall) passes through it; an arc bowed 0.3 m out passes 0.25
+  // m clear. A ridge standing 0.5 m out blocks both.
+  const Scenario s = defaultScenario();
+  for (const double ridge : {0.2, 0.5}) {
+    const RidgeWall wall(ridge, 2.5, 3.0);
+    std::string why;
+    const auto start = layoutStance(s, wall, 0.05, why);
+    ASSERT_FALSE(start.empty()) << why;
+    const std::uint32_t from = *wall.nearestUsable(Eigen::Vector3d(2.5, 0.0, 1.9), 0.01);
+    const std::uint32_t to = *wall.nearestUsable(Eigen::Vector3d(2.5, 0.0, 3.1), 0.01);
+    ClimbRules chord_only;
+    chord_only.arc_bulge = 0.0;
+    const ClimbProblem bowed(s, wall, marsTable(), start, 3.0);
+    const ClimbProblem chord(s, wall, marsTable(), start, 3.0, chord_only);
+    std::string why_chord, why_bowed;
+    EXPECT_FALSE(chord.hop(from, to, &why_chord).has_value()) << ridge;
+    EXPECT_EQ(why_chord, "the hop's arc hits the terrain");
+    EXPECT_EQ(bowed.hop(from, to, &why_bowed).has_value(), ridge < 0.5) << ridge << why_bowed;
+  }
+}
 
 TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   const Wall w;
@@ -151,11 +209,9 @@ TEST(StanceSearch, ProgressTellsOfTheSearchThenOfTheExactHops) {
   // from the exact solves (hops solved of the path's), each share in [0, 1] and growing.
   const Wall w;
   std::vector<std::pair<double, std::string>> heard;
-  const PlanResult r =
-      planClimb(w.scenario, w.sites, marsTable(), w.start, 3.0, SearchOptions{}, "propellant",
-                kMaxRepairs, [&heard](double f, const std::string& what) {
-                  heard.emplace_back(f, what);
-                });
+  const PlanResult r = planClimb(
+      w.scenario, w.sites, marsTable(), w.start, 3.0, SearchOptions{}, "propellant", kMaxRepairs,
+      [&heard](double f, const std::string& what) { heard.emplace_back(f, what); });
   ASSERT_TRUE(r.solved()) << r.reason;
   std::vector<double> search, exact;
   for (const auto& [f, what] : heard) {
@@ -172,7 +228,7 @@ TEST(StanceSearch, ProgressTellsOfTheSearchThenOfTheExactHops) {
   }
   ASSERT_FALSE(search.empty());
   EXPECT_TRUE(std::is_sorted(search.begin(), search.end()));
-  EXPECT_GE(search.back(), 0.9);  // the last segment reaches the goal
+  EXPECT_GE(search.back(), 0.9);                // the last segment reaches the goal
   ASSERT_EQ(exact.size(), r.plan.hops.size());  // one report before each step's hop
   EXPECT_TRUE(std::is_sorted(exact.begin(), exact.end()));
   EXPECT_EQ(exact.front(), 0.0);

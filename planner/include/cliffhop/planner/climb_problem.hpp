@@ -54,6 +54,10 @@ struct ClimbRules {
   /// Interior points of the chord between a hop's end centres must clear the terrain by the
   /// robot's radius less this [m] (a screen: the exact hop then shapes the arc as it needs).
   double arc_allowance{0.02};
+  /// Farthest a hop's arc may bow away from the rock, at its middle, to clear it [m]: the chord
+  /// is tried, then arcs bowed by half this and by this along the ends' mean outward normal.
+  /// 0: the chord only.
+  double arc_bulge{0.3};
   double route_cell{1.0};  ///< cell size of the coarse route [m]
   /// Offer no landing site from which the robot could not hop on (one hop of look-ahead).
   bool look_ahead{true};
@@ -175,8 +179,9 @@ class ClimbProblem {
 
  private:
   void buildRoute();
-  // Does the chord of a hop from centre a to centre b clear the terrain (ends excepted)?
-  [[nodiscard]] bool arcClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // Does the chord of a hop between the centres on sites from and to, or an arc bowed away
+  // from the rock (ClimbRules::arc_bulge), clear the terrain (ends excepted)?
+  [[nodiscard]] bool arcClear(std::uint32_t from, std::uint32_t to) const;
   [[nodiscard]] bool banned(std::uint32_t from, std::uint32_t to) const;
   // The best landing sites from one site, ignoring the other robots, with clear arcs.
   struct FromSite {
