@@ -11,7 +11,7 @@ cliffhop_add_module(NAME planner
     src/stance_checker.cpp src/start_stance.cpp
     src/fixed_gait.cpp src/exact_hop.cpp
     src/stance_search.cpp
-    src/climb_problem.cpp
+    src/climb_goal.cpp src/climb_problem.cpp
     src/ompl/stance_state_space.cpp
     src/ompl/hop_control.cpp
     src/ompl/climb_validity.cpp

@@ -1,5 +1,6 @@
 #include "cliffhop/api/climb_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -67,8 +68,12 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     gait.stance.dynamic_catch = request.dynamic_catch;
     r = planner::planFixedGait(s, *sites, request.goal_height_m, gait, progress);
   } else {
-    // Sites every 5 cm on the flat wall: each expansion ranks every site within reach.
-    const auto sites = terrain_.sites(s, request.goal_height_m, 0.05);
+    // Sites every 5 cm on the flat wall, up to the goal: each expansion ranks every site
+    // within reach.
+    const planner::ClimbGoal goal = request.climbGoal();
+    const double up_to =
+        goal.isPlace() ? std::max(goal.place_xz_m->y() + goal.radius_m, 1.0) : goal.height_m;
+    const auto sites = terrain_.sites(s, up_to, 0.05);
     planner::SearchOptions so;
     so.planner = request.plannerName();
     so.rules.hop_at_once = request.hop_at_once;
@@ -82,7 +87,7 @@ PlanResult ClimbPlanner::plan(const PlanRequest& asked, const ProgressFn& progre
     start_search.site_radius_m = request.site_radius_m;
     start_search.shift_max_m = request.start_search_radius_m;
     start_search.stance = so.rules.stance;
-    r = planner::planFromStarts(s, *sites, hopCosts(), request.goal_height_m, so, start_search,
+    r = planner::planFromStarts(s, *sites, hopCosts(), goal, so, start_search,
                                 request.objectiveName(), planner::kStartsTried, progress);
   }
   r.plan.objective = request.objectiveName();

@@ -31,6 +31,8 @@ const planner::PlanRequest kRequest{};
 struct PlanOptions {
   CommonOptions common;
   double goal_height{kRequest.goal_height_m};
+  std::vector<double> goal_place;
+  double goal_radius{kRequest.goal_radius_m};
   std::string planner{kRequest.plannerName()};
   std::string objective{kRequest.objectiveName()};
   int hop_at_once{kRequest.hop_at_once};
@@ -53,7 +55,19 @@ struct PlanOptions {
 planner::PlanRequest requestFrom(const PlanOptions& o, const CLI::App& sub,
                                  planner::PlanRequest req) {
   const auto given = [&](const char* flag) { return sub.count(flag) > 0; };
-  if (given("--goal-height")) req.goal_height_m = o.goal_height;
+  if (given("--goal-height") && given("--goal")) {
+    throw InputError("give a height (--goal-height) or a place (--goal X,Z), not both", "--goal");
+  }
+  if (given("--goal-height")) {
+    req.goal = planner::GoalKind::height;
+    req.goal_height_m = o.goal_height;
+  }
+  if (given("--goal")) {
+    req.goal = planner::GoalKind::place;
+    req.goal_x_m = o.goal_place[0];
+    req.goal_z_m = o.goal_place[1];
+  }
+  if (given("--goal-radius")) req.goal_radius_m = o.goal_radius;
   if (given("--planner")) {
     for (const auto& c : planner::kPlannerKindNames) {
       if (c.name == o.planner) req.planner = c.value;
@@ -92,6 +106,10 @@ planner::PlanRequest requestFrom(const PlanOptions& o, const CLI::App& sub,
 InputError asFlag(const InputError& e, const CLI::App& sub) {
   static const std::pair<const char*, const char*> kFlags[] = {
       {"plan.goal_height_m", "--goal-height"},
+      {"plan.goal", "--goal"},
+      {"plan.goal_x_m", "--goal"},
+      {"plan.goal_z_m", "--goal"},
+      {"plan.goal_radius_m", "--goal-radius"},
       {"plan.hop_at_once", "--hop-at-once"},
       {"plan.hop_rise_m", "--hop-rise"},
       {"plan.site_radius_m", "--site-radius"},
@@ -177,9 +195,11 @@ void printJsonSummary(const planner::PlanResult& r, const nlohmann::ordered_json
 void printSummary(const planner::PlanResult& r, const std::string& cliff, double seconds) {
   const planner::Plan& plan = r.plan;
   const planner::Scenario& s = plan.scenario;
+  const std::string to = s.plan.goal == planner::GoalKind::place
+                             ? s.plan.climbGoal().text()
+                             : formatNumber(plan.goal_height, 4) + " m";
   std::cout << "Plan (" << plan.planner << ") of " << s.formation.robots << " robots on "
-            << s.body.name << " to " << formatNumber(plan.goal_height, 4) << " m on " << cliff
-            << "\n";
+            << s.body.name << " to " << to << " on " << cliff << "\n";
   if (!r.solved()) {
     std::cout << "  not solved (" << choiceName(planner::kPlanStatusNames, r.status)
               << "): " << r.reason << "\n";
@@ -233,7 +253,8 @@ Runner addPlanCommand(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
       "plan",
-      "Plan the formation's climb to --goal-height: every stance in equilibrium with what its "
+      "Plan the formation's climb to --goal-height, or to a place --goal X,Z: every stance in "
+      "equilibrium with what its "
       "sites hold and safe if the hopping robot fails to grip, every hop optimised for least "
       "propellant. Without a terrain the cliff is the paper's idealised flat wall, every grip "
       "holding --wall-spines engaged spines. Exit code 3, saying where and why, when no route "
@@ -241,6 +262,15 @@ Runner addPlanCommand(CLI::App& app) {
   addCommonOptions(*sub, o->common);
   sub->add_option("--goal-height", o->goal_height,
                   "height every robot must reach above the start [m]")
+      ->capture_default_str();
+  sub->add_option("--goal", o->goal_place,
+                  "a place to reach instead of a height: X,Z along the wall, frame W [m] (a "
+                  "science target); every robot must grip within --goal-radius of it, reached by "
+                  "climbing, traversing or descending (the stance search)")
+      ->expected(2)
+      ->delimiter(',');
+  sub->add_option("--goal-radius", o->goal_radius,
+                  "how near the --goal place every robot must grip [m]; the formation must fit")
       ->capture_default_str();
   sub->add_option("--planner", o->planner,
                   "auto (the best planner, on the flat wall and a --terrain alike: "

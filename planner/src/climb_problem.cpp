@@ -33,12 +33,13 @@ std::string SearchObjective::name() const {
 
 ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
                            const HopCostModel& costs, std::vector<std::uint32_t> start,
-                           double goal_height, ClimbRules rules, SearchObjective objective)
+                           const ClimbGoal& goal, ClimbRules rules, SearchObjective objective)
     : scenario_(scenario),
       sites_(sites),
       costs_(costs),
       start_(std::move(start)),
-      goal_height_(goal_height),
+      goal_(goal),
+      goal_height_(goal.height_m),
       rules_(rules),
       objective_(objective),
       checker_(scenario, sites, rules.stance),
@@ -55,9 +56,7 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
                        "start");
     }
   }
-  if (!(goal_height > 0.0)) {
-    throw InputError("must be > 0, got " + formatNumber(goal_height), "goal_height");
-  }
+  goal_.validate();
   if (!(rules_.reach > 0.0)) throw InputError("must be > 0", "reach");
   if (!(rules_.route_cell > 0.0)) throw InputError("must be > 0", "route_cell");
   std::sort(rules_.banned_hops.begin(), rules_.banned_hops.end());
@@ -72,7 +71,12 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   }
   z0_ = std::numeric_limits<double>::infinity();
   for (std::uint32_t s : start_) z0_ = std::min(z0_, sites.site(s).position.z());
-  goal_z_ = z0_ + goal_height_;
+  if (goal_.place_xz_m) {
+    goal_z_ = goal_.place_xz_m->y();
+    goal_height_ = goal_z_ - z0_;
+  } else {
+    goal_z_ = z0_ + goal_height_;
+  }
   per_metre_ = objective_.propellant * costs_.leastPropellantPerMetre(scenario_.robot.dryMass()) +
                objective_.time * costs_.leastTimePerMetre();
   const formation::TetherNetwork net(scenario_.tethers, checker_.centres(start_));
@@ -169,18 +173,30 @@ void ClimbProblem::buildRoute() {
   };
   using Entry = std::pair<double, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  // The goal's rows: those reaching above the goal, or the top row when the sites end below it.
-  const double seed_above = std::min(goal_z_, z_min_ + (nz_ - 1) * cell);
-  for (int k = 0; k < nz_; ++k) {
-    const double top = z_min_ + (k + 1) * cell;
-    if (top <= seed_above) continue;
-    const double centre = z_min_ + (k + 0.5) * cell;
-    for (int i = 0; i < nx_; ++i) {
-      const std::size_t c =
-          static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  if (goal_.place_xz_m) {
+    // The cells of usable rock that overlap the place's disc (every robot grips within it).
+    const double half_diagonal = cell * std::sqrt(0.5);
+    for (std::size_t c = 0; c < cells; ++c) {
       if (usable[c] == 0) continue;
-      route_[c] = goal_z_ - centre;  // may be < 0: exact for a flat wall below
+      const double d = goal_.fromPlace(cellCentre(c));
+      if (d > half_diagonal) continue;
+      route_[c] = d;
       open.emplace(route_[c], c);
+    }
+  } else {
+    // The goal's rows: those reaching above the goal, or the top row when the sites end below.
+    const double seed_above = std::min(goal_z_, z_min_ + (nz_ - 1) * cell);
+    for (int k = 0; k < nz_; ++k) {
+      const double top = z_min_ + (k + 1) * cell;
+      if (top <= seed_above) continue;
+      const double centre = z_min_ + (k + 0.5) * cell;
+      for (int i = 0; i < nx_; ++i) {
+        const std::size_t c = static_cast<std::size_t>(k) * static_cast<std::size_t>(nx_) +
+                              static_cast<std::size_t>(i);
+        if (usable[c] == 0) continue;
+        route_[c] = goal_z_ - centre;  // may be < 0: exact for a flat wall below
+        open.emplace(route_[c], c);
+      }
     }
   }
   while (!open.empty()) {
@@ -206,17 +222,32 @@ void ClimbProblem::buildRoute() {
   site_to_go_.resize(sites_.size());
   for (std::size_t i = 0; i < sites_.size(); ++i) {
     const Eigen::Vector3d& p = sites_.site(i).position;
+    const std::size_t c = cellOf(p);
+    if (goal_.place_xz_m) {
+      // Never less than the straight way to the place's disc; the route's way round otherwise.
+      const double straight = goal_.fromPlace(p);
+      site_to_go_[i] = straight <= 0.0            ? 0.0
+                       : std::isfinite(route_[c]) ? std::max(straight, route_[c])
+                                                  : kCutOff;
+      continue;
+    }
     const double below = goal_z_ - p.z();
     if (below <= 0.0) {
       site_to_go_[i] = 0.0;
       continue;
     }
-    const std::size_t c = cellOf(p);
     const int k = static_cast<int>(c / static_cast<std::size_t>(nx_));
     const double centre = z_min_ + (k + 0.5) * cell;
     const double along = route_[c] + (centre - p.z());
     site_to_go_[i] = std::isfinite(route_[c]) ? std::max(below, along) : kCutOff;
   }
+}
+
+Eigen::Vector3d ClimbProblem::cellCentre(std::size_t c) const {
+  const double cell = rules_.route_cell;
+  const auto k = static_cast<double>(c / static_cast<std::size_t>(nx_));
+  const auto i = static_cast<double>(c % static_cast<std::size_t>(nx_));
+  return {x_min_ + (i + 0.5) * cell, 0.0, z_min_ + (k + 0.5) * cell};
 }
 
 std::size_t ClimbProblem::cellOf(const Eigen::Vector3d& p) const {

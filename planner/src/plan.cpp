@@ -15,6 +15,8 @@ const char* toString(NoRouteCause cause) noexcept {
   switch (cause) {
     case NoRouteCause::goal_above_sites:
       return "goal_above_sites";
+    case NoRouteCause::place_without_sites:
+      return "place_without_sites";
     case NoRouteCause::sites_end:
       return "sites_end";
     case NoRouteCause::bare_rock:

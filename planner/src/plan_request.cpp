@@ -12,11 +12,20 @@ void PlanRequest::validate(int n) const {
                          std::to_string(hop_at_once),
                      "plan.hop_at_once");
   }
+  if (goal == GoalKind::place && planner == PlannerKind::fixed_gait) {
+    throw InputError("the fixed gait climbs to a height; a place goal needs the stance search",
+                     "plan.goal");
+  }
   if (objective == PlanObjective::weighted &&
       !(weight_propellant_per_kg > 0.0 || weight_time_per_s > 0.0 || weight_risk > 0.0)) {
     throw InputError("objective weighted needs a weight > 0, got all three 0",
                      "plan.weight_propellant_per_kg");
   }
+}
+
+ClimbGoal PlanRequest::climbGoal() const {
+  return goal == GoalKind::place ? ClimbGoal::ofPlace(goal_x_m, goal_z_m, goal_radius_m)
+                                 : ClimbGoal::ofHeight(goal_height_m);
 }
 
 std::string PlanRequest::plannerName() const { return choiceName(kPlannerKindNames, planner); }

@@ -22,7 +22,7 @@ namespace cliffhop::planner {
 namespace ob = ompl::base;
 
 SearchResult searchStances(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
-                           const std::vector<std::uint32_t>& start, double goal_height,
+                           const std::vector<std::uint32_t>& start, const ClimbGoal& goal,
                            const SearchOptions& o, const std::function<bool()>& stop,
                            const ProgressFn& progress) {
   if (!(o.heuristic_weight >= 1.0)) {
@@ -35,7 +35,7 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   ClimbRules rules = o.rules;
   rules.lowest_robots = std::max(rules.lowest_robots, rules.hop_at_once);
   auto problem =
-      std::make_shared<const ClimbProblem>(s, sites, costs, start, goal_height, rules, o.objective);
+      std::make_shared<const ClimbProblem>(s, sites, costs, start, goal, rules, o.objective);
   // Every generator OMPL makes from here on is seeded from this one. OMPL says, once generators
   // exist, that a new seed cannot make sampling deterministic: it can for those made after, and
   // this search makes its own.
@@ -114,9 +114,10 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     if (ours && !ours->lastReason().empty()) {
       out.reason = ours->lastReason();
     } else {
-      out.reason = "stuck at height " + formatNumber(out.best_height, 4) + " m of " +
-                   formatNumber(goal_height, 4) + " (" + o.planner + " found no route in " +
-                   formatNumber(out.seconds, 3) + " s)";
+      out.reason = (goal.isPlace() ? "stuck short of " + goal.text()
+                                   : "stuck at height " + formatNumber(out.best_height, 4) +
+                                         " m of " + formatNumber(goal.height_m, 4)) +
+                   " (" + o.planner + " found no route in " + formatNumber(out.seconds, 3) + " s)";
       if (!out.rejections.empty()) {
         out.reason += "; most rejected: " + out.rejections.front().first + " (" +
                       std::to_string(out.rejections.front().second) + " times)";
@@ -156,6 +157,43 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
   } else {
     nr.reason = found.reason;
   }
+  return nr;
+}
+
+// The no-route of a goal no search can reach, found without one: a height above every usable
+// site, or a place with none within its radius.
+std::optional<NoRoute> unreachable(const SiteSource& sites, const ClimbGoal& goal, double goal_z,
+                                   double start_z) {
+  double top_site = -std::numeric_limits<double>::infinity();
+  bool at_place = false;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    if (!sites.site(i).usable) continue;
+    top_site = std::max(top_site, sites.site(i).position.z());
+    at_place = at_place || goal.fromPlace(sites.site(i).position) <= 0.0;
+  }
+  if (goal.isPlace()) {
+    if (at_place) return std::nullopt;
+    NoRoute nr{std::max(0.0, top_site - start_z), "no usable grip site lies within " + goal.text(),
+               std::nullopt, NoRouteCause::place_without_sites};
+    return nr;
+  }
+  if (top_site >= goal_z - 1e-9) return std::nullopt;
+  return NoRoute{top_site - start_z,
+                 "the goal (z = " + formatNumber(goal_z, 4) +
+                     " m) is above the highest usable grip site of the terrain (z = " +
+                     formatNumber(top_site, 4) + " m)",
+                 std::array<double, 2>{top_site, goal_z}, NoRouteCause::goal_above_sites};
+}
+
+// Why a search found no way to a place: the rule that refused most moves.
+NoRoute noRouteToPlace(const SearchResult& found, double highest_m) {
+  NoRoute nr;
+  nr.highest_m = highest_m;
+  nr.cause = NoRouteCause::refused_moves;
+  nr.reason = found.rejections.empty()
+                  ? found.reason
+                  : found.rejections.front().first + " (" +
+                        std::to_string(found.rejections.front().second) + " moves refused)";
   return nr;
 }
 
@@ -256,37 +294,35 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
 }
 
 PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
-                     const std::vector<std::uint32_t>& start, double goal_height,
+                     const std::vector<std::uint32_t>& start, const ClimbGoal& goal,
                      const SearchOptions& options, const std::string& objective_name,
                      int max_repairs, const ProgressFn& progress) {
+  goal.validate();
   PlanResult out;
   Plan& plan = out.plan;
   plan.planner = options.planner;
   plan.objective = objective_name;
-  plan.goal_height = goal_height;
   plan.scenario = s;
   auto lowest = [&](const std::vector<std::uint32_t>& stance) {
     double z = std::numeric_limits<double>::infinity();
     for (std::uint32_t site : stance) z = std::min(z, sites.site(site).position.z());
     return z;
   };
-  const double goal_z = lowest(start) + goal_height;
+  const double goal_z = goal.isPlace() ? goal.place_xz_m->y() : lowest(start) + goal.height_m;
+  plan.goal_height = goal.isPlace() ? goal_z - lowest(start) : goal.height_m;
   startPlan(s, sites, start, plan);
-  // A goal above every usable site is out of reach whatever the search does: say so at once.
-  double top_site = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    if (sites.site(i).usable) top_site = std::max(top_site, sites.site(i).position.z());
-  }
-  if (top_site < goal_z - 1e-9) {
+  if (std::optional<NoRoute> none = unreachable(sites, goal, goal_z, lowest(start))) {
+    // Out of reach whatever the search does: say so at once.
     out.status = PlanStatus::no_route;
-    out.reason = "the goal (z = " + formatNumber(goal_z, 4) +
-                 " m) is above the highest usable grip site of the terrain (z = " +
-                 formatNumber(top_site, 4) + " m)";
-    out.no_route = NoRoute{top_site - lowest(start), out.reason,
-                           std::array<double, 2>{top_site, goal_z}, NoRouteCause::goal_above_sites};
+    out.reason = none->reason;
+    out.no_route = std::move(none);
     plan.computeTotals();
     return out;
   }
+  // The goal of a search from a stance: the same height of the wall, or the same place.
+  auto goalFrom = [&](const std::vector<std::uint32_t>& from) {
+    return goal.isPlace() ? goal : ClimbGoal::ofHeight(goal_z - lowest(from));
+  };
   SearchOptions o = options;
   std::vector<std::uint32_t> from = start;
   std::vector<double> mass(start.size(), s.robot.mass);
@@ -304,7 +340,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
       };
     }
     const SearchResult found =
-        searchStances(s, sites, costs, from, goal_z - lowest(from), o, {}, searching);
+        searchStances(s, sites, costs, from, goalFrom(from), o, {}, searching);
     top_z = std::max(top_z, found.top_z);
     int robot = 0;
     std::string why;
@@ -316,15 +352,24 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
       if (!out.solved()) out.reason = found.reason;
       if (out.status == PlanStatus::no_route || out.status == PlanStatus::time_limit) {
         SearchResult evidence = found;
-        if (found.cut_off && found.reachable_top_z > lowest(from) + o.rules.min_rise) {
+        if (!goal.isPlace() && found.cut_off &&
+            found.reachable_top_z > lowest(from) + o.rules.min_rise) {
           // No way to the goal: every site is as far from it as any other, and the search
           // has nothing to climb for. Climbing as high as the cells of usable rock reach
           // shows how far the formation gets, and so where it is stopped.
-          evidence = searchStances(s, sites, costs, from, found.reachable_top_z - lowest(from), o);
+          evidence = searchStances(s, sites, costs, from,
+                                   ClimbGoal::ofHeight(found.reachable_top_z - lowest(from)), o);
           top_z = std::max(top_z, evidence.top_z);
         }
-        out.no_route = noRouteOf(sites, evidence, top_z, lowest(start), goal_z, o.rules.reach);
-        if (found.cut_off) {
+        out.no_route = goal.isPlace() ? noRouteToPlace(evidence, top_z - lowest(start))
+                                      : noRouteOf(sites, evidence, top_z, lowest(start), goal_z,
+                                                  o.rules.reach);
+        if (goal.isPlace() && found.cut_off) {
+          out.no_route->cause = NoRouteCause::bare_rock;
+          out.no_route->reason =
+              "no chain of cells of usable rock joins the start to " + goal.text();
+          out.reason = "no way there: " + out.no_route->reason;
+        } else if (found.cut_off) {
           out.reason = "no way up: the formation climbs to " +
                        formatNumber(out.no_route->highest_m, 4) +
                        " m and no higher: " + out.no_route->reason;
@@ -354,7 +399,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
 }
 
 PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
-                          double goal_height, const SearchOptions& options,
+                          const ClimbGoal& goal, const SearchOptions& options,
                           StartSearch start_search, const std::string& objective_name, int starts,
                           const ProgressFn& progress) {
   PlanResult best;
@@ -367,17 +412,20 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
       best.reason = start.reason;
       best.plan.scenario = s;
       best.plan.planner = options.planner;
-      best.plan.goal_height = goal_height;
+      best.plan.goal_height = goal.isPlace() ? 0.0 : goal.height_m;
       return best;
     }
-    PlanResult r = planClimb(s, sites, costs, start.sites, goal_height, options, objective_name,
+    PlanResult r = planClimb(s, sites, costs, start.sites, goal, options, objective_name,
                              kMaxRepairs, progress);
     const bool higher = tried == 0 || (r.no_route && best.no_route &&
                                        r.no_route->highest_m > best.no_route->highest_m + 1e-9);
     if (r.status != PlanStatus::no_route || higher) best = std::move(r);
     if (best.status != PlanStatus::no_route) break;
     // A goal above every usable site is out of reach from anywhere.
-    if (best.no_route && best.no_route->cause == NoRouteCause::goal_above_sites) break;
+    if (best.no_route && (best.no_route->cause == NoRouteCause::goal_above_sites ||
+                          best.no_route->cause == NoRouteCause::place_without_sites)) {
+      break;
+    }
     start_search.avoid_W.push_back(start.shift_W);
   }
   if (best.status == PlanStatus::no_route && tried > 1) {

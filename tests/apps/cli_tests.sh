@@ -602,6 +602,31 @@ import json
 e = json.load(open('$tmp/out'))['error']
 assert e['file'].endswith('neg.yaml') and e['line'] == 2 and e['key'] == 'robot.mass_kg', e
 "
+# A place as the goal: every robot ends within the radius of it, and the plan flies.
+check "plan to a place" run 0 plan --goal 4,6 --goal-radius 2 --out "$tmp/place.json" --json
+check "plan to a place: every robot ends within the radius" python3 -c "
+import json, math
+p = json.load(open('$tmp/place.json'))
+at = {s['robot']: s['position_m'] for s in p['start']}
+for h in p['hops']: at[h['robot']] = h['to_m']
+assert all(math.hypot(c[0] - 4, c[2] - 6) <= 2 + 1e-9 for c in at.values()), at
+assert p['scenario']['plan']['goal'] == 'place' and p['scenario']['plan']['goal_x_m'] == 4
+"
+check "plan to a place simulates" run 0 simulate "$tmp/place.json"
+check "plan to a place in text" run 0 plan --goal 4,6
+check "plan to a place names it" has "to the place (4, 6) within 2 m" "$tmp/out"
+check "plan: a height and a place exit 2" run 2 plan --goal 4,6 --goal-height 5
+check "plan: a height and a place named" has "--goal" "$tmp/err"
+check "plan: a place for the fixed gait exits 2" run 2 plan --goal 4,6 --planner fixed-gait
+check "plan: a place for the fixed gait says why" has "a place goal needs the stance search" "$tmp/err"
+check "plan: a place needs two numbers" run 2 plan --goal 4
+check "plan: a bad radius exits 2" run 2 plan --goal 4,6 --goal-radius -1
+check "plan: a bad radius is named" has "--goal-radius" "$tmp/err"
+check "plan: a place without sites" run 3 plan --goal 40,6 --json
+check "plan: a place without sites says so" python3 -c "
+import json; d = json.load(open('$tmp/out'))
+assert d['no_route']['cause'] == 'place_without_sites', d
+"
 check "plan stuck says where" run 3 plan --planner stance-search --goal-height 3 --wall-height 2
 check "plan stuck message" has "is above the highest usable grip site" "$tmp/out"
 

@@ -193,12 +193,12 @@ TEST(StanceSearch, AStartInAPocketOfTheRockIsLeftForAnotherPlaceAlongTheFoot) {
   ASSERT_TRUE(first.found()) << first.reason;
   for (std::uint32_t site : first.sites) ASSERT_LT(wall.site(site).position.x(), 2.2);
 
-  const PlanResult once =
-      planFromStarts(s, wall, marsTable(), 5.0, SearchOptions{}, StartSearch{}, "propellant", 1);
+  const PlanResult once = planFromStarts(s, wall, marsTable(), ClimbGoal::ofHeight(5.0),
+                                         SearchOptions{}, StartSearch{}, "propellant", 1);
   EXPECT_EQ(once.status, PlanStatus::no_route) << once.reason;
 
-  const PlanResult r =
-      planFromStarts(s, wall, marsTable(), 5.0, SearchOptions{}, StartSearch{}, "propellant");
+  const PlanResult r = planFromStarts(s, wall, marsTable(), ClimbGoal::ofHeight(5.0),
+                                      SearchOptions{}, StartSearch{}, "propellant");
   ASSERT_TRUE(r.solved()) << r.reason;
   for (const Eigen::Vector3d& c : r.plan.start_W) EXPECT_GE(c.x(), 5.0 - 1e-9);
   for (const PlannedHop& h : r.plan.hops) EXPECT_GE(h.to_W.x(), 5.0 - 1e-9) << "robot " << h.robot;
@@ -238,10 +238,55 @@ TEST(StanceSearch, AWallWithoutAPlaceToStartSaysSo) {
   // Every site bare: no start stance anywhere, and the answer is that, not a search.
   const Scenario s = defaultScenario();
   const test::MaskedWall wall(-1.0, 4.0, -0.2, 4.0, 0.1, {{-2.0, 5.0, -1.0, 5.0}});
-  const PlanResult r =
-      planFromStarts(s, wall, marsTable(), 3.0, SearchOptions{}, StartSearch{}, "propellant");
+  const PlanResult r = planFromStarts(s, wall, marsTable(), ClimbGoal::ofHeight(3.0),
+                                      SearchOptions{}, StartSearch{}, "propellant");
   EXPECT_EQ(r.status, PlanStatus::invalid_start);
   EXPECT_THAT(r.reason, HasSubstr("no valid start stance"));
+  EXPECT_TRUE(r.plan.hops.empty());
+}
+
+// Where each robot ends a plan: its last landing, or its start if it never hops [m].
+std::vector<Eigen::Vector3d> endsOf(const Plan& plan) {
+  std::vector<Eigen::Vector3d> at = plan.start_W;
+  for (const PlannedHop& h : plan.hops) at[static_cast<std::size_t>(h.robot - 1)] = h.to_W;
+  return at;
+}
+
+TEST(StanceSearch, APlaceIsReachedByTraversingAndDescending) {
+  // The formation grips 6 to 7.5 m up, 4 m along; the place is 1 m up at x = 0.5 m. Every
+  // robot must end within 2 m of it (along the wall), which takes hops sideways and down.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-1.0, 8.0, -0.2, 9.0, 0.1, {});
+  std::string why;
+  const auto start = layoutStance(s, wall, 0.06, why, Eigen::Vector3d(4.0, 0.0, 6.0));
+  ASSERT_FALSE(start.empty()) << why;
+  const ClimbGoal goal = ClimbGoal::ofPlace(0.5, 1.0, 2.0);
+  const PlanResult r =
+      planClimb(s, wall, traverseTable(), start, goal, SearchOptions{}, "propellant", 0);
+  ASSERT_TRUE(r.solved()) << r.reason;
+  for (const Eigen::Vector3d& c : endsOf(r.plan)) {
+    // The sites are within the radius; the robot centres stand off them by its radius in y.
+    EXPECT_LE(std::hypot(c.x() - 0.5, c.z() - 1.0), 2.0 + 1e-9) << c.transpose();
+  }
+  std::size_t down = 0;
+  for (const PlannedHop& h : r.plan.hops) down += h.to_W.z() < h.from_W.z() - 0.1 ? 1 : 0;
+  EXPECT_GT(down, 0u);
+  EXPECT_LT(r.plan.goal_height, 0.0);  // the place's centre is below the start
+}
+
+TEST(StanceSearch, APlaceWithoutAUsableSiteIsNoRouteAtOnce) {
+  // Bare rock for 3 m round the place: no search can get a robot there.
+  const Scenario s = defaultScenario();
+  const test::MaskedWall wall(-1.0, 8.0, -0.2, 9.0, 0.1, {{2.0, 8.0, 3.0, 9.5}});
+  std::string why;
+  const auto start = layoutStance(s, wall, 0.06, why);
+  ASSERT_FALSE(start.empty()) << why;
+  const PlanResult r = planClimb(s, wall, traverseTable(), start, ClimbGoal::ofPlace(5.0, 7.0, 1.5),
+                                 SearchOptions{}, "propellant", 0);
+  EXPECT_EQ(r.status, PlanStatus::no_route);
+  ASSERT_TRUE(r.no_route.has_value());
+  EXPECT_EQ(r.no_route->cause, NoRouteCause::place_without_sites);
+  EXPECT_THAT(r.reason, HasSubstr("no usable grip site lies within the place (5, 7) within 1.5 m"));
   EXPECT_TRUE(r.plan.hops.empty());
 }
 

@@ -19,6 +19,10 @@ double StanceGoal::distanceGoal(const ob::State* state) const {
 
 void StanceGoal::sampleGoal(ob::State* state) const {
   const ClimbProblem& p = space_->problem();
+  if (const auto& place = p.goal().place_xz_m) {
+    sampler_->layoutAt(place->x(), place->y(), state);
+    return;
+  }
   double x = 0.0;
   for (std::uint32_t s : p.start()) x += p.sites().site(s).position.x();
   sampler_->layoutAt(x / p.robots(), p.startZ() + p.goalHeight() + 0.05, state);

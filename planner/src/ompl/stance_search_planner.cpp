@@ -75,15 +75,32 @@ struct Tally {
   std::size_t generated{0};
   double best_height{0.0};  // highest lowest-robot height above the start [m]
   double top_z{0.0};        // highest grip, frame W [m]
+  double start_to_go{0.0};  // the start stance's distance to go [m]
+  double best_to_go{0.0};   // the least distance to go of a stance reached [m]
   const ProgressFn* progress{nullptr};
+  const ClimbGoal* goal{nullptr};
   double goal_height{0.0};  // [m]
 
-  // Tell the progress callback how high the climb has got.
+  void reached(const ClimbProblem& p, const Stance& stance) {
+    best_height = std::max(best_height, p.heightClimbed(stance));
+    best_to_go = std::min(best_to_go, p.stanceToGo(stance));
+    top_z = std::max(top_z, topOf(p, stance));
+  }
+
+  // Tell the progress callback how far the climb has got: the height of the lowest robot of
+  // the goal's, or for a place, the distance still to go.
   void report() const {
     if (progress == nullptr || !*progress) return;
+    const std::string expanded = ", " + std::to_string(expansions) + " stances expanded";
+    if (goal != nullptr && goal->isPlace()) {
+      const double share = start_to_go > 0.0 ? 1.0 - best_to_go / start_to_go : 1.0;
+      (*progress)(std::clamp(share, 0.0, 1.0), formatNumber(best_to_go, 3) + " m to go of " +
+                                                   formatNumber(start_to_go, 4) + expanded);
+      return;
+    }
     const double share = goal_height > 0.0 ? std::min(1.0, best_height / goal_height) : 1.0;
-    (*progress)(share, formatNumber(best_height, 3) + " of " + formatNumber(goal_height, 4) +
-                           " m, " + std::to_string(expansions) + " stances expanded");
+    (*progress)(share, formatNumber(best_height, 3) + " of " + formatNumber(goal_height, 4) + " m" +
+                           expanded);
   }
 };
 
@@ -134,8 +151,7 @@ class SegmentSearch {
       if (closed_.size() <= uid) closed_.resize(uid + 1, 0);
       closed_[uid] = 1;
       const Stance& stance = nodes_[uid].stance;
-      tally.best_height = std::max(tally.best_height, p_.heightClimbed(stance));
-      tally.top_z = std::max(tally.top_z, topOf(p_, stance));
+      tally.reached(p_, stance);
       space_.set(a_, stance);
       if (p_.stanceToGo(stance) <= target + 1e-12 || goal_.isSatisfied(a_)) return {pathTo(id)};
       if (++expanded > budget) return {};
@@ -323,7 +339,9 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   Tally tally;
   tally.best_height = p.heightClimbed(committed.front());
   tally.top_z = topOf(p, committed.front());
+  tally.start_to_go = tally.best_to_go = p.stanceToGo(committed.front());
   tally.progress = &progress_;
+  tally.goal = &p.goal();
   tally.goal_height = p.goalHeight();
   std::vector<std::size_t> segment_starts;         // index in committed where each segment began
   std::vector<Stance> best_committed = committed;  // the farthest any attempt got
@@ -379,6 +397,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   expansions_ = tally.expansions;
   generated_ = tally.generated;
   best_height_ = tally.best_height;
+  best_to_go_ = tally.best_to_go;
   top_z_ = tally.top_z;
   last_path_ = committed;
   if (!reached) reason_ = stuckReason(p, stuck);
@@ -395,9 +414,11 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
 
 std::string StanceSearchPlanner::stuckReason(const ClimbProblem& p,
                                              const std::string& stuck) const {
-  std::string why = "stuck at height " + formatNumber(best_height_, 4) + " m of " +
-                    formatNumber(p.goalHeight(), 4) + " (" + (stuck.empty() ? "stopped" : stuck) +
-                    ")";
+  const std::string where =
+      p.goal().isPlace() ? "stuck " + formatNumber(best_to_go_, 4) + " m from " + p.goal().text()
+                         : "stuck at height " + formatNumber(best_height_, 4) + " m of " +
+                               formatNumber(p.goalHeight(), 4);
+  std::string why = where + " (" + (stuck.empty() ? "stopped" : stuck) + ")";
   const RejectionLog& log = p.rejections();
   auto most = std::max_element(log.begin(), log.end(),
                                [](const auto& x, const auto& y) { return x.second < y.second; });

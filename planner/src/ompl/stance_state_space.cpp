@@ -152,8 +152,9 @@ StanceSampler::StanceSampler(const StanceStateSpace* space)
     z_max_ = std::max(z_max_, q.z());
   }
   // Only the wall between the start and the goal matters.
-  z_min_ = std::max(z_min_, p.startZ() - 1.0);
-  z_max_ = std::min(z_max_, p.startZ() + p.goalHeight() + 1.0);
+  const double reach = p.goal().isPlace() ? p.goal().radius_m : 0.0;
+  z_min_ = std::max(z_min_, std::min(p.startZ(), p.goalZ() - reach) - 1.0);
+  z_max_ = std::min(z_max_, std::max(p.startZ(), p.goalZ() + reach) + 1.0);
 }
 
 void StanceSampler::layoutAt(double x, double z, ob::State* state) {

@@ -18,6 +18,7 @@
 
 namespace cliffhop {
 
+using planner::GoalKind;
 using planner::Plan;
 using planner::PlannerKind;
 using planner::PlanObjective;

@@ -20,8 +20,10 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
+#include "cliffhop/planner/climb_goal.hpp"
 #include "cliffhop/planner/hop_cost_model.hpp"
 #include "cliffhop/planner/scenario.hpp"
 #include "cliffhop/planner/site_source.hpp"
@@ -99,8 +101,14 @@ class ClimbProblem {
   /// Throws InputError when the formation is larger than kMaxStanceRobots, the start stance
   /// names a site that does not exist, or a rule is out of range.
   ClimbProblem(const Scenario& scenario, const SiteSource& sites, const HopCostModel& costs,
-               std::vector<std::uint32_t> start, double goal_height, ClimbRules rules = {},
+               std::vector<std::uint32_t> start, const ClimbGoal& goal, ClimbRules rules = {},
                SearchObjective objective = {});
+  /// The climb to \p goal_height [m] above the start.
+  ClimbProblem(const Scenario& scenario, const SiteSource& sites, const HopCostModel& costs,
+               std::vector<std::uint32_t> start, double goal_height, ClimbRules rules = {},
+               SearchObjective objective = {})
+      : ClimbProblem(scenario, sites, costs, std::move(start), ClimbGoal::ofHeight(goal_height),
+                     rules, objective) {}
 
   [[nodiscard]] const Scenario& scenario() const { return scenario_; }
   [[nodiscard]] const SiteSource& sites() const { return sites_; }
@@ -109,8 +117,12 @@ class ClimbProblem {
   [[nodiscard]] const SearchObjective& objective() const { return objective_; }
   [[nodiscard]] const std::vector<std::uint32_t>& start() const { return start_; }
   [[nodiscard]] int robots() const { return static_cast<int>(start_.size()); }
-  /// Height of the goal above the start's lowest site [m].
+  [[nodiscard]] const ClimbGoal& goal() const { return goal_; }
+  /// Height of the goal above the start's lowest site [m]: for a place, its centre's (which may
+  /// be below the start).
   [[nodiscard]] double goalHeight() const { return goal_height_; }
+  /// Height of the goal, frame W [m].
+  [[nodiscard]] double goalZ() const { return goal_z_; }
   /// Height of the start's lowest site, frame W [m].
   [[nodiscard]] double startZ() const { return z0_; }
   /// The mass the statics and the cost table use: take-off mass, the heaviest [kg].
@@ -196,6 +208,7 @@ class ClimbProblem {
   const SiteSource& sites_;
   const HopCostModel& costs_;
   std::vector<std::uint32_t> start_;
+  ClimbGoal goal_;
   double goal_height_;
   ClimbRules rules_;
   SearchObjective objective_;
@@ -214,6 +227,7 @@ class ClimbProblem {
   std::vector<double> site_to_go_;
   std::vector<double> cell_top_z_;  // highest usable site of each cell; -inf for none
   [[nodiscard]] std::size_t cellOf(const Eigen::Vector3d& p) const;
+  [[nodiscard]] Eigen::Vector3d cellCentre(std::size_t c) const;  // frame W, y = 0 [m]
   // Book-keeping of refusals and the last contingency verdict.
   mutable RejectionLog rejected_;
   mutable std::vector<std::uint32_t> leave_stance_;

@@ -98,13 +98,14 @@ inline constexpr Choice<PlanStatus> kPlanStatusNames[] = {
 
 /// What stops a climb that has no route.
 enum class NoRouteCause {
-  goal_above_sites,  ///< the goal is above every usable grip site (known without a search)
-  sites_end,         ///< no usable grip site above the highest grip reached, below the goal
-  bare_rock,         ///< bare rock beyond a hop's reach above the highest grip reached
-  refused_moves,     ///< usable rock within reach, but the formation's rules refuse the moves
+  goal_above_sites,     ///< the goal is above every usable grip site (known without a search)
+  place_without_sites,  ///< no usable grip site within the goal place's radius (likewise)
+  sites_end,            ///< no usable grip site above the highest grip reached, below the goal
+  bare_rock,            ///< bare rock beyond a hop's reach above the highest grip reached
+  refused_moves,        ///< usable rock within reach, but the formation's rules refuse the moves
 };
 
-/// "goal_above_sites", "sites_end", "bare_rock" or "refused_moves".
+/// "goal_above_sites", "place_without_sites", "sites_end", "bare_rock" or "refused_moves".
 [[nodiscard]] const char* toString(NoRouteCause cause) noexcept;
 
 /// The evidence of a climb with no route: how high the formation got and what stopped it.

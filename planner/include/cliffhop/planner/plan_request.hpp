@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cliffhop/core/fields.hpp"
+#include "cliffhop/planner/climb_goal.hpp"
 
 namespace cliffhop::planner {
 
@@ -47,10 +48,26 @@ inline constexpr Choice<PlanObjective> kPlanObjectiveNames[] = {
     {"weighted", PlanObjective::weighted},
 };
 
+/// What ends a climb.
+enum class GoalKind {
+  height,  ///< every robot goal_height_m above the start
+  place,   ///< every robot's grip within goal_radius_m of (goal_x_m, goal_z_m) on the wall
+};
+inline constexpr Choice<GoalKind> kGoalKindNames[] = {
+    {"height", GoalKind::height},
+    {"place", GoalKind::place},
+};
+
 /// What to plan and how. Fields are declared (describe()), so a `plan:` section of a scenario
 /// file reads into it and validate() names the field of a bad value (`plan.goal_height_m`).
 struct PlanRequest {
-  double goal_height_m{10.0};  ///< height every robot must reach above the start [m]
+  double goal_height_m{10.0};       ///< height every robot must reach above the start [m]
+  GoalKind goal{GoalKind::height};  ///< what ends the climb
+  /// The place of a place goal, frame W (x along the wall, z up) [m], and how near it every
+  /// robot must grip [m].
+  double goal_x_m{0.0};
+  double goal_z_m{0.0};
+  double goal_radius_m{2.0};
   PlannerKind planner{PlannerKind::automatic};
   PlanObjective objective{PlanObjective::propellant};  ///< what the search minimises
   /// Weights of propellant [1/kg], time [1/s] and risk [-] for PlanObjective::weighted.
@@ -74,6 +91,17 @@ struct PlanRequest {
   static void describe(S& s, V& v) {
     v.number("goal_height_m", s.goal_height_m, Bounds::open(0.0, 1e5), "m",
              "height every robot must reach above the start");
+    v.choice("goal", s.goal, std::span<const Choice<GoalKind>>(kGoalKindNames),
+             "what ends the climb: height (every robot goal_height_m above the start) or place "
+             "(every robot's grip within goal_radius_m of goal_x_m, goal_z_m on the wall, "
+             "reached by climbing, traversing or descending; the stance search only)");
+    v.number("goal_x_m", s.goal_x_m, Bounds::closed(-1e5, 1e5), "m",
+             "place goal: x of the place along the wall (frame W)");
+    v.number("goal_z_m", s.goal_z_m, Bounds::closed(-1e5, 1e5), "m",
+             "place goal: height z of the place (frame W)");
+    v.number("goal_radius_m", s.goal_radius_m, Bounds::open(0.0, 1e4), "m",
+             "place goal: how near the place every robot must grip (the formation must fit: "
+             "the default 4 robots span 1.5 m)");
     v.choice("planner", s.planner, std::span<const Choice<PlannerKind>>(kPlannerKindNames),
              "auto (the best planner, on the flat wall and on a terrain alike: stance-search), "
              "fixed-gait (the paper's gait, the baseline), stance-search (weighted A* over "
@@ -111,6 +139,8 @@ struct PlanRequest {
   /// weighted objective. InputError naming the field (`goal_height_m`; the scenario's check
   /// puts it under `plan.`).
   void validate(int robots) const;
+  /// The goal the request names: its height, or its place.
+  [[nodiscard]] ClimbGoal climbGoal() const;
   /// The planner's name as the CLI and plan files spell it ("stance-search").
   [[nodiscard]] std::string plannerName() const;
   /// The objective's name ("propellant", ...).

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cliffhop/core/progress.hpp"
+#include "cliffhop/planner/climb_goal.hpp"
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
 #include "cliffhop/planner/hop_cost_model.hpp"
@@ -76,16 +77,27 @@ struct SearchResult {
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }
 };
 
-/// Search for stances from \p start until every robot's site is \p goal_height [m] above the
-/// start's lowest site (along the coarse route on a real cliff). \p stop, when given, ends the
-/// search early when it returns true; \p progress hears of the height reached and the stances
-/// expanded (stance-search). Throws InputError for options out of range or an unknown planner.
+/// Search for stances from \p start until every robot's site is at \p goal: a height above the
+/// start's lowest site (along the coarse route on a real cliff), or within a place's radius. \p
+/// stop, when given, ends the search early when it returns true; \p progress hears of the height
+/// reached and the stances expanded (stance-search). Throws InputError for options out of range or
+/// an unknown planner.
 [[nodiscard]] SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
                                          const HopCostModel& costs,
                                          const std::vector<std::uint32_t>& start,
-                                         double goal_height, const SearchOptions& options,
+                                         const ClimbGoal& goal, const SearchOptions& options,
                                          const std::function<bool()>& stop = {},
                                          const ProgressFn& progress = {});
+/// The search to \p goal_height [m] above the start.
+[[nodiscard]] inline SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
+                                                const HopCostModel& costs,
+                                                const std::vector<std::uint32_t>& start,
+                                                double goal_height, const SearchOptions& options,
+                                                const std::function<bool()>& stop = {},
+                                                const ProgressFn& progress = {}) {
+  return searchStances(scenario, sites, costs, start, ClimbGoal::ofHeight(goal_height), options,
+                       stop, progress);
+}
 
 /// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass;
 /// the hops of one step start together, the next step when the last of them has landed.
@@ -100,13 +112,26 @@ inline constexpr int kMaxRepairs = 100;
 /// Search and solve: searchStances, then every hop of its path solved exactly
 /// (planFromSearch's hops); a hop that cannot be solved is banned and the search goes on
 /// from the stance before it, up to \p max_repairs times. The plan's totals count every hop;
-/// its goal is \p goal_height above \p start's lowest site throughout. \p progress hears of the
-/// search and then of the exact hops solved.
+/// a height goal is measured from \p start's lowest site throughout (the plan's goal_height:
+/// for a place, its centre's height above that site). A goal no search can reach (above every
+/// usable site; a place with none) is a no-route at once. \p progress hears of the search and
+/// then of the exact hops solved.
 [[nodiscard]] PlanResult planClimb(const Scenario& scenario, const SiteSource& sites,
                                    const HopCostModel& costs,
-                                   const std::vector<std::uint32_t>& start, double goal_height,
+                                   const std::vector<std::uint32_t>& start, const ClimbGoal& goal,
                                    const SearchOptions& options, const std::string& objective_name,
                                    int max_repairs = kMaxRepairs, const ProgressFn& progress = {});
+/// The climb to \p goal_height [m] above the start.
+[[nodiscard]] inline PlanResult planClimb(const Scenario& scenario, const SiteSource& sites,
+                                          const HopCostModel& costs,
+                                          const std::vector<std::uint32_t>& start,
+                                          double goal_height, const SearchOptions& options,
+                                          const std::string& objective_name,
+                                          int max_repairs = kMaxRepairs,
+                                          const ProgressFn& progress = {}) {
+  return planClimb(scenario, sites, costs, start, ClimbGoal::ofHeight(goal_height), options,
+                   objective_name, max_repairs, progress);
+}
 
 /// Start places planFromStarts tries before it answers that there is no route.
 inline constexpr int kStartsTried = 3;
@@ -119,7 +144,7 @@ inline constexpr int kStartsTried = 3;
 /// time limit, hops that cannot be solved), else the attempt that climbed highest;
 /// invalid_start when no start stance stands.
 [[nodiscard]] PlanResult planFromStarts(const Scenario& scenario, const SiteSource& sites,
-                                        const HopCostModel& costs, double goal_height,
+                                        const HopCostModel& costs, const ClimbGoal& goal,
                                         const SearchOptions& options, StartSearch start_search,
                                         const std::string& objective_name,
                                         int starts = kStartsTried, const ProgressFn& progress = {});

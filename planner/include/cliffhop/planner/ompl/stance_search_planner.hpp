@@ -71,6 +71,7 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   std::size_t expansions_{0};
   std::size_t generated_{0};
   double best_height_{0.0};
+  double best_to_go_{0.0};
   double top_z_{0.0};
   void freeDataStates() const;
   // Why the solve stopped short: where, the search's own \p stuck, the commonest refusal.
