@@ -247,6 +247,80 @@ void printSummary(const planner::PlanResult& r, const std::string& cliff, double
   std::cout.flush();
 }
 
+// The options of `cliffhop plan`, each the flag of a field of the request or the terrain.
+void addPlanOptions(CLI::App& sub, PlanOptions& o) {
+  addCommonOptions(sub, o.common);
+  sub.add_option("--goal-height", o.goal_height,
+                 "height every robot must reach above the start [m]")
+      ->capture_default_str();
+  sub.add_option("--goal", o.goal_place,
+                 "a place to reach instead of a height: X,Z along the wall, frame W [m] (a "
+                 "science target); every robot must grip within --goal-radius of it, reached by "
+                 "climbing, traversing or descending (the stance search)")
+      ->expected(2)
+      ->delimiter(',');
+  sub.add_option("--goal-radius", o.goal_radius,
+                 "how near the --goal place every robot must grip [m]; the formation must fit")
+      ->capture_default_str();
+  sub.add_option("--planner", o.planner,
+                 "auto (the best planner, on the flat wall and a --terrain alike: "
+                 "stance-search), fixed-gait (the paper's gait, the baseline: each robot in turn "
+                 "hops --hop-rise straight up), "
+                 "stance-search (ours: weighted A* over grip-site stances in segments of "
+                 "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
+                 "control planners on the same problem, a hop being a control: rrt, kpiece, "
+                 "sst, est, pdst (they sample hops; expect them to reach a few metres)")
+      ->check(CLI::IsMember(namesOf(planner::kPlannerKindNames)))
+      ->capture_default_str();
+  sub.add_option("--terrain", o.terrain,
+                 "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
+                 "beside it); default: the paper's flat wall");
+  sub.add_option("--site-radius", o.site_radius,
+                 "how far from its ideal point (and from its start) a robot may grip [m]")
+      ->capture_default_str();
+  sub.add_option("--start-search-radius", o.start_search_radius,
+                 "how far the planner may move the formation from its scenario positions to "
+                 "find a valid start stance [m]; 0: anywhere along the foot of the cliff (the "
+                 "fixed gait starts where the formation is put)")
+      ->capture_default_str();
+  sub.add_option("--seed", o.seed,
+                 "seed of OMPL's sampling planners (rrt, kpiece, sst, est, pdst): the same seed, "
+                 "the same plan; the stance search and the fixed gait draw no random numbers")
+      ->capture_default_str();
+  sub.add_option("--objective", o.objective,
+                 "what the search minimises (an OMPL optimization objective): propellant [kg], "
+                 "time [s], risk (sum over hops of -log P(grip holds)), or weighted (--weights)")
+      ->check(CLI::IsMember(namesOf(planner::kPlanObjectiveNames)))
+      ->capture_default_str();
+  sub.add_option("--weights", o.weights,
+                 "weights of propellant [1/kg], time [1/s] and risk [-] for --objective "
+                 "weighted, e.g. --weights 1,0.001,0.01")
+      ->delimiter(',')
+      ->expected(3);
+  sub.add_option("--time-limit", o.time_limit,
+                 "stop the search after this long [s] (default: none for stance-search, 10 s "
+                 "for OMPL's planners)");
+  sub.add_option("--horizon", o.horizon,
+                 "stance-search: progress each committed segment makes [m]; 0 searches the "
+                 "whole climb at once")
+      ->capture_default_str();
+  sub.add_option("--heuristic-weight", o.heuristic_weight,
+                 "stance-search: w of weighted A* (a segment costs at most w times the best; "
+                 "1 is optimal within its moves)")
+      ->capture_default_str();
+  sub.add_option("--hop-at-once", o.hop_at_once, "robots hopping at the same time")
+      ->capture_default_str();
+  sub.add_option("--hop-rise", o.hop_rise, "rise of a fixed-gait hop [m]")->capture_default_str();
+  sub.add_option("--wall-spines", o.wall_spines,
+                 "engaged spines per grip on the flat wall (each holding capacity_mean_n)")
+      ->capture_default_str();
+  sub.add_option("--wall-height", o.wall_height,
+                 "height of the flat wall's grip sites above the start [m] (default: goal + 5)");
+  sub.add_flag("--dynamic-catch", o.dynamic_catch,
+               "also require every stance to survive the snatch of a fall (slower)");
+  sub.add_option("--out", o.out, "write the plan (JSON) here, for cliffhop simulate");
+}
+
 }  // namespace
 
 Runner addPlanCommand(CLI::App& app) {
@@ -259,76 +333,7 @@ Runner addPlanCommand(CLI::App& app) {
       "propellant. Without a terrain the cliff is the paper's idealised flat wall, every grip "
       "holding --wall-spines engaged spines. Exit code 3, saying where and why, when no route "
       "exists.");
-  addCommonOptions(*sub, o->common);
-  sub->add_option("--goal-height", o->goal_height,
-                  "height every robot must reach above the start [m]")
-      ->capture_default_str();
-  sub->add_option("--goal", o->goal_place,
-                  "a place to reach instead of a height: X,Z along the wall, frame W [m] (a "
-                  "science target); every robot must grip within --goal-radius of it, reached by "
-                  "climbing, traversing or descending (the stance search)")
-      ->expected(2)
-      ->delimiter(',');
-  sub->add_option("--goal-radius", o->goal_radius,
-                  "how near the --goal place every robot must grip [m]; the formation must fit")
-      ->capture_default_str();
-  sub->add_option("--planner", o->planner,
-                  "auto (the best planner, on the flat wall and a --terrain alike: "
-                  "stance-search), fixed-gait (the paper's gait, the baseline: each robot in turn "
-                  "hops --hop-rise straight up), "
-                  "stance-search (ours: weighted A* over grip-site stances in segments of "
-                  "--horizon, an ompl::base::Planner, minimising --objective), or one of OMPL's "
-                  "control planners on the same problem, a hop being a control: rrt, kpiece, "
-                  "sst, est, pdst (they sample hops; expect them to reach a few metres)")
-      ->check(CLI::IsMember(namesOf(planner::kPlannerKindNames)))
-      ->capture_default_str();
-  sub->add_option("--terrain", o->terrain,
-                  "cliff to climb (.bt or .ot from cliffhop terrain generate/import, its .sites "
-                  "beside it); default: the paper's flat wall");
-  sub->add_option("--site-radius", o->site_radius,
-                  "how far from its ideal point (and from its start) a robot may grip [m]")
-      ->capture_default_str();
-  sub->add_option("--start-search-radius", o->start_search_radius,
-                  "how far the planner may move the formation from its scenario positions to "
-                  "find a valid start stance [m]; 0: anywhere along the foot of the cliff (the "
-                  "fixed gait starts where the formation is put)")
-      ->capture_default_str();
-  sub->add_option("--seed", o->seed,
-                  "seed of OMPL's sampling planners (rrt, kpiece, sst, est, pdst): the same seed, "
-                  "the same plan; the stance search and the fixed gait draw no random numbers")
-      ->capture_default_str();
-  sub->add_option("--objective", o->objective,
-                  "what the search minimises (an OMPL optimization objective): propellant [kg], "
-                  "time [s], risk (sum over hops of -log P(grip holds)), or weighted (--weights)")
-      ->check(CLI::IsMember(namesOf(planner::kPlanObjectiveNames)))
-      ->capture_default_str();
-  sub->add_option("--weights", o->weights,
-                  "weights of propellant [1/kg], time [1/s] and risk [-] for --objective "
-                  "weighted, e.g. --weights 1,0.001,0.01")
-      ->delimiter(',')
-      ->expected(3);
-  sub->add_option("--time-limit", o->time_limit,
-                  "stop the search after this long [s] (default: none for stance-search, 10 s "
-                  "for OMPL's planners)");
-  sub->add_option("--horizon", o->horizon,
-                  "stance-search: progress each committed segment makes [m]; 0 searches the "
-                  "whole climb at once")
-      ->capture_default_str();
-  sub->add_option("--heuristic-weight", o->heuristic_weight,
-                  "stance-search: w of weighted A* (a segment costs at most w times the best; "
-                  "1 is optimal within its moves)")
-      ->capture_default_str();
-  sub->add_option("--hop-at-once", o->hop_at_once, "robots hopping at the same time")
-      ->capture_default_str();
-  sub->add_option("--hop-rise", o->hop_rise, "rise of a fixed-gait hop [m]")->capture_default_str();
-  sub->add_option("--wall-spines", o->wall_spines,
-                  "engaged spines per grip on the flat wall (each holding capacity_mean_n)")
-      ->capture_default_str();
-  sub->add_option("--wall-height", o->wall_height,
-                  "height of the flat wall's grip sites above the start [m] (default: goal + 5)");
-  sub->add_flag("--dynamic-catch", o->dynamic_catch,
-                "also require every stance to survive the snatch of a fall (slower)");
-  sub->add_option("--out", o->out, "write the plan (JSON) here, for cliffhop simulate");
+  addPlanOptions(*sub, *o);
 
   return [o, sub]() {
     const planner::Scenario s = resolveScenario(o->common);
