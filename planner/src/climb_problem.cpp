@@ -329,8 +329,8 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance, boo
   return order;
 }
 
-bool ClimbProblem::arcClear(std::uint32_t from, std::uint32_t to) const {
-  if (!clearance_) return true;  // the flat wall: the hop optimiser keeps off it
+int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
+  if (!clearance_) return 0;  // the flat wall: the hop optimiser keeps off it
   const double r = scenario_.robot.radius();
   const Eigen::Vector3d a = sites_.robotCentre(from, r), b = sites_.robotCentre(to, r);
   const double need = r - rules_.arc_allowance;
@@ -343,17 +343,19 @@ bool ClimbProblem::arcClear(std::uint32_t from, std::uint32_t to) const {
   // screen, not the flight. (The coast's own shape, a throw topping out at the target, refuses
   // most hops up rough rock that the exact hop then makes by shaping its burn; the exact hop's
   // clearance constraints decide.)
-  for (const double bow : {0.0, 0.5 * rules_.arc_bulge, rules_.arc_bulge}) {
+  const double bows[] = {0.0, 0.5 * rules_.arc_bulge, rules_.arc_bulge};
+  for (int level = 0; level < 3; ++level) {
+    const double bow = bows[level];
     bool clear = true;
     for (int j = 1; j < samples && clear; ++j) {
       const double t = static_cast<double>(j) / samples;
       if (t < 0.15 || t > 0.85) continue;  // the ends touch the wall
       clear = (*clearance_)(a + t * d + 4.0 * t * (1.0 - t) * bow * out, nullptr) >= need;
     }
-    if (clear) return true;
+    if (clear) return level;
     if (!(rules_.arc_bulge > 0.0)) break;
   }
-  return false;
+  return -1;
 }
 
 bool ClimbProblem::banned(std::uint32_t from, std::uint32_t to) const {
@@ -377,7 +379,7 @@ std::optional<HopCost> ClimbProblem::hop(std::uint32_t from, std::uint32_t to,
     if (why) *why = "no hop of the cost table lands there";
     return std::nullopt;
   }
-  if (!arcClear(from, to)) {
+  if (arcBow(from, to) < 0) {
     if (why) *why = "the hop's arc hits the terrain";
     return std::nullopt;
   }
@@ -420,17 +422,25 @@ ClimbProblem::FromSite ClimbProblem::rankFrom(std::uint32_t from, double progres
   std::sort(all.begin(), all.end(), [](const HopCandidate& a, const HopCandidate& b) {
     return a.key < b.key || (a.key == b.key && a.site < b.site);
   });
+  // Hops whose chord clears first, those that need a bowed arc after them, each in rank order
+  // (the exact hop follows a straight chord most reliably, and the robot flies it best), the
+  // arcs checked until keep of the first kind or twice keep in all are found.
+  std::vector<HopCandidate> bowed;
   std::size_t kept = 0;
   std::size_t j = 0;
-  for (; j < all.size() && kept < keep; ++j) {
-    if (arcClear(from, all[j].site)) {
+  for (; j < all.size() && kept < keep && kept + bowed.size() < 2 * keep; ++j) {
+    const int bow = arcBow(from, all[j].site);
+    if (bow == 0) {
       all[kept++] = all[j];
+    } else if (bow > 0) {
+      bowed.push_back(all[j]);
     } else {
       ++blocked;
     }
   }
   out.truncated = j < all.size();
   all.resize(kept);
+  for (std::size_t b = 0; b < bowed.size() && all.size() < keep; ++b) all.push_back(bowed[b]);
   all.shrink_to_fit();
   if (all.empty()) {
     // Name what stopped the sites ahead (those that would make progress), the commonest first.

@@ -193,7 +193,9 @@ class ClimbProblem {
   void buildRoute();
   // Does the chord of a hop between the centres on sites from and to, or an arc bowed away
   // from the rock (ClimbRules::arc_bulge), clear the terrain (ends excepted)?
-  [[nodiscard]] bool arcClear(std::uint32_t from, std::uint32_t to) const;
+  // 0 when the chord clears, 1 or 2 when only an arc bowed by half or all of arc_bulge does,
+  // -1 when none does.
+  [[nodiscard]] int arcBow(std::uint32_t from, std::uint32_t to) const;
   [[nodiscard]] bool banned(std::uint32_t from, std::uint32_t to) const;
   // The best landing sites from one site, ignoring the other robots, with clear arcs.
   struct FromSite {
