@@ -343,7 +343,8 @@ int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
   // screen, not the flight. (The coast's own shape, a throw topping out at the target, refuses
   // most hops up rough rock that the exact hop then makes by shaping its burn; the exact hop's
   // clearance constraints decide.)
-  const double bows[] = {0.0, 0.5 * rules_.arc_bulge, rules_.arc_bulge};
+  const double bulge = bowed_arcs_ ? rules_.arc_bulge : 0.0;
+  const double bows[] = {0.0, 0.5 * bulge, bulge};
   for (int level = 0; level < 3; ++level) {
     const double bow = bows[level];
     bool clear = true;
@@ -353,7 +354,7 @@ int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
       clear = (*clearance_)(a + t * d + 4.0 * t * (1.0 - t) * bow * out, nullptr) >= need;
     }
     if (clear) return level;
-    if (!(rules_.arc_bulge > 0.0)) break;
+    if (!(bulge > 0.0)) break;
   }
   return -1;
 }
@@ -553,6 +554,12 @@ StanceVerdict ClimbProblem::leave(std::span<const std::uint32_t> stance,
     }
   }
   return leave_verdict_;
+}
+
+void ClimbProblem::allowBowedArcs(bool allow) const {
+  if (allow == bowed_arcs_) return;
+  bowed_arcs_ = allow;
+  from_cache_.clear();  // the landings ranked from each site depend on the arcs allowed
 }
 
 void ClimbProblem::clearRejections() const {

@@ -86,6 +86,8 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   out.top_z = -std::numeric_limits<double>::infinity();
   for (std::uint32_t site : start) out.top_z = std::max(out.top_z, sites.site(site).position.z());
   if (ours) out.top_z = std::max(out.top_z, ours->topZ());
+  // The path's hops as the search allowed them, bowed arcs included where it turned them on.
+  problem->allowBowedArcs(true);
   for (const ompl_climb::ClimbSetup::Step& step : setup.solutionSteps()) {
     SearchStep st;
     st.stance = step.stance;

@@ -89,9 +89,13 @@ TEST(StanceSearch, AnArcBowedAwayFromARidgeClearsItWhereTheChordDoesNot) {
     chord_only.arc_bulge = 0.0;
     const ClimbProblem bowed(s, wall, marsTable(), start, 3.0);
     const ClimbProblem chord(s, wall, marsTable(), start, 3.0, chord_only);
+    // Until the search allows bowed arcs, the chord alone is screened.
     std::string why_chord, why_bowed;
-    EXPECT_FALSE(chord.hop(from, to, &why_chord).has_value()) << ridge;
+    EXPECT_FALSE(bowed.hop(from, to, &why_chord).has_value()) << ridge;
     EXPECT_EQ(why_chord, "the hop's arc hits the terrain");
+    bowed.allowBowedArcs(true);
+    chord.allowBowedArcs(true);
+    EXPECT_FALSE(chord.hop(from, to).has_value()) << ridge;  // no bulge allowed at all
     EXPECT_EQ(bowed.hop(from, to, &why_bowed).has_value(), ridge < 0.5) << ridge << why_bowed;
   }
 }

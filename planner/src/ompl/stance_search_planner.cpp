@@ -333,6 +333,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     return ob::PlannerStatus::INVALID_START;
   }
   reason_.clear();
+  p.allowBowedArcs(false);
   SegmentSearch search(si_, *goal, *pdef_->getOptimizationObjective());
   std::vector<Stance> committed{
       Stance(space->stance(start_state).begin(), space->stance(start_state).end())};
@@ -369,6 +370,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
       horizon = horizon_;
       weight = weight_;
       retries = 0;
+      p.allowBowedArcs(false);
       continue;
     }
     if (ptc()) {
@@ -378,13 +380,23 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     stuck = seg.exhausted ? "no stance left to expand"
                           : "gave up after " + std::to_string(max_expansions_) + " expansions";
     // Search the segment again greedier (twice the weight: the bound loosens, the search
-    // narrows), then back up one segment and search it with twice the horizon.
-    if (retries < 2) {
+    // narrows); then with arcs bowed away from the rock where chords hit it, at the first
+    // weight and greedier again; then back up one segment and search it with twice the horizon.
+    if (retries < 2 || (retries >= 3 && retries < 5)) {
       weight *= 2.0;
       ++retries;
       continue;
     }
-    if (horizon > 0.0 && retries < 4 && !segment_starts.empty()) {
+    if (retries == 2) {
+      if (p.canBowArcs()) {
+        p.allowBowedArcs(true);
+        weight = weight_;
+        ++retries;
+        continue;
+      }
+      retries = 5;  // no arc to bow (a wall without terrain to hit): on to backing up
+    }
+    if (horizon > 0.0 && retries < 7 && !segment_starts.empty()) {
       committed.resize(segment_starts.back() + 1);
       segment_starts.pop_back();
       horizon *= 2.0;

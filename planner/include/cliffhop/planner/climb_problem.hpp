@@ -57,8 +57,8 @@ struct ClimbRules {
   /// robot's radius less this [m] (a screen: the exact hop then shapes the arc as it needs).
   double arc_allowance{0.02};
   /// Farthest a hop's arc may bow away from the rock, at its middle, to clear it [m]: the chord
-  /// is tried, then arcs bowed by half this and by this along the ends' mean outward normal.
-  /// 0: the chord only.
+  /// is tried, then arcs bowed by half this and by this along the ends' mean outward normal,
+  /// once the search allows them (ClimbProblem::allowBowedArcs). 0: the chord only.
   double arc_bulge{0.3};
   double route_cell{1.0};  ///< cell size of the coarse route [m]
   /// Offer no landing site from which the robot could not hop on (one hop of look-ahead).
@@ -178,6 +178,14 @@ class ClimbProblem {
   /// Forget the refusals and the cache (a new run).
   void clearRejections() const;
 
+  /// Whether hops may take arcs bowed away from the rock (ClimbRules::arc_bulge) where the
+  /// chord does not clear; off at first. A search turns them on where the chord-only moves
+  /// leave it stuck: the exact hop follows a chord most reliably, and the robot flies it best.
+  void allowBowedArcs(bool allow) const;
+  [[nodiscard]] bool bowedArcs() const { return bowed_arcs_; }
+  /// Whether bowing an arc can change anything: there is terrain to hit and arc_bulge > 0.
+  [[nodiscard]] bool canBowArcs() const { return clearance_.has_value() && rules_.arc_bulge > 0.0; }
+
   /// Whether the coarse route has no way from \p stance to the goal: some robot's site lies
   /// in a cell that no chain of cells with usable sites joins to the goal's.
   [[nodiscard]] bool cutOff(std::span<const std::uint32_t> stance) const;
@@ -239,6 +247,7 @@ class ClimbProblem {
   // Landing sites by take-off site, for one progress weight.
   mutable std::unordered_map<std::uint32_t, FromSite> from_cache_;
   mutable double from_cache_weight_{-1.0};
+  mutable bool bowed_arcs_{false};
 };
 
 }  // namespace cliffhop::planner
