@@ -349,6 +349,8 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   double horizon = horizon_;
   double weight = weight_;
   int retries = 0;
+  std::vector<Stance> stuck_at = committed;  // the committed stances where a segment got stuck
+  std::vector<std::size_t> stuck_starts;
   std::string stuck;
   bool reached = goal->isSatisfied(start_state);
   const StanceSet dead;
@@ -380,27 +382,33 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     stuck = seg.exhausted ? "no stance left to expand"
                           : "gave up after " + std::to_string(max_expansions_) + " expansions";
     // Search the segment again greedier (twice the weight: the bound loosens, the search
-    // narrows); then with arcs bowed away from the rock where chords hit it, at the first
-    // weight and greedier again; then back up one segment and search it with twice the horizon.
-    if (retries < 2 || (retries >= 3 && retries < 5)) {
+    // narrows), then back up one segment and search it with twice the horizon. Stuck on chords
+    // alone however greedy and however far back, do it all again with arcs bowed away from the
+    // rock where the chords hit it (until the next segment is committed).
+    if (retries < 2) {
       weight *= 2.0;
       ++retries;
       continue;
     }
-    if (retries == 2) {
-      if (p.canBowArcs()) {
-        p.allowBowedArcs(true);
-        weight = weight_;
-        ++retries;
-        continue;
-      }
-      retries = 5;  // no arc to bow (a wall without terrain to hit): on to backing up
+    if (retries == 2) {  // where the chords got stuck, before backing up from it
+      stuck_at = committed;
+      stuck_starts = segment_starts;
     }
-    if (horizon > 0.0 && retries < 7 && !segment_starts.empty()) {
+    if (horizon > 0.0 && retries < 4 && !segment_starts.empty()) {
       committed.resize(segment_starts.back() + 1);
       segment_starts.pop_back();
       horizon *= 2.0;
       ++retries;
+      continue;
+    }
+    if (!p.bowedArcs() && p.canBowArcs()) {
+      // From where the chords got stuck: backing up lost the segments since.
+      committed = stuck_at;
+      segment_starts = stuck_starts;
+      p.allowBowedArcs(true);
+      weight = weight_;
+      horizon = horizon_;
+      retries = 0;
       continue;
     }
     break;

@@ -5,10 +5,10 @@
 /// the last segment reached it searches until the formation has made `horizon` metres of
 /// progress (distance to go along the coarse route), commits that segment, and goes on; a
 /// segment that finds no way on within max_expansions is searched again with the heuristic
-/// weight doubled (twice, so up to 4 w); then, on terrain, with hops over arcs bowed away from
-/// the rock where their chords hit it (ClimbProblem::allowBowedArcs), at w, 2 w and 4 w; then
-/// from the segment before with the horizon doubled (twice). Bowed arcs are allowed only in the
-/// segment that needed them.
+/// weight doubled (twice, so up to 4 w), then from the segment before with the horizon doubled
+/// (twice); stuck still, on a terrain, all of it again with hops over arcs bowed away from the
+/// rock where their chords hit it (ClimbProblem::allowBowedArcs), until the next segment is
+/// committed.
 /// Successors are the candidate hops of the robots farthest from the goal
 /// (ClimbProblem::candidates), checked with the SpaceInformation's motion validator (reach,
 /// arc, contingency, equilibrium) and costed by the problem definition's objective; the
