@@ -245,9 +245,10 @@ void ClimbProblem::buildRoute() {
 
 Eigen::Vector3d ClimbProblem::cellCentre(std::size_t c) const {
   const double cell = rules_.route_cell;
-  const auto k = static_cast<double>(c / static_cast<std::size_t>(nx_));
-  const auto i = static_cast<double>(c % static_cast<std::size_t>(nx_));
-  return {x_min_ + (i + 0.5) * cell, 0.0, z_min_ + (k + 0.5) * cell};
+  const std::size_t row = c / static_cast<std::size_t>(nx_);  // the cell's index in z
+  const std::size_t col = c % static_cast<std::size_t>(nx_);  // and in x
+  return {x_min_ + (static_cast<double>(col) + 0.5) * cell, 0.0,
+          z_min_ + (static_cast<double>(row) + 0.5) * cell};
 }
 
 std::size_t ClimbProblem::cellOf(const Eigen::Vector3d& p) const {
