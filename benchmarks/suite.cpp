@@ -90,10 +90,7 @@ struct Case {
 };
 
 std::string topologyName(TetherTopology t) {
-  for (const auto& c : formation::kTetherTopologyNames) {
-    if (c.value == t) return std::string(c.name);
-  }
-  return "?";
+  return choiceName(formation::kTetherTopologyNames, t);
 }
 
 std::string terrainLabel(const Case& c) {
@@ -149,13 +146,11 @@ Case flatWall(std::string name, double goal) {
 }
 
 Case generated(std::string name, double width, double height, int seed, double goal) {
-  Case c;
-  c.name = std::move(name);
+  Case c = flatWall(std::move(name), goal);
   c.terrain = TerrainKind::generated;
   c.cliff.width_m = width;
   c.cliff.height_m = height;
   c.cliff.seed = seed;
-  c.goal_m = goal;
   return c;
 }
 
@@ -169,13 +164,11 @@ Case formationCase(int robots, TetherTopology t, double goal) {
 
 Case scanCase(std::string name, double width, double height,
               std::optional<std::array<double, 4>> bare, double goal) {
-  Case c;
-  c.name = std::move(name);
+  Case c = flatWall(std::move(name), goal);
   c.terrain = TerrainKind::scan;
   c.scan.width_m = width;
   c.scan.height_m = height;
   c.scan.bare = bare;
-  c.goal_m = goal;
   return c;
 }
 

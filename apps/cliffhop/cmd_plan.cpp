@@ -328,9 +328,9 @@ Runner addPlanCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "plan",
       "Plan the formation's climb to --goal-height, or to a place --goal X,Z: every stance in "
-      "equilibrium with what its "
-      "sites hold and safe if the hopping robot fails to grip, every hop optimised for least "
-      "propellant. Without a terrain the cliff is the paper's idealised flat wall, every grip "
+      "equilibrium with what its sites hold and safe if the hopping robot fails to grip, every "
+      "hop optimised for least propellant. Without a terrain the cliff is the paper's idealised "
+      "flat wall, every grip "
       "holding --wall-spines engaged spines. Exit code 3, saying where and why, when no route "
       "exists.");
   addPlanOptions(*sub, *o);

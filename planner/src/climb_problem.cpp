@@ -4,9 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <limits>
-#include <memory>
 #include <queue>
 
 #include "cliffhop/core/enclosing_ball.hpp"

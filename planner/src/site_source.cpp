@@ -65,6 +65,19 @@ void FlatWallSites::near(const Eigen::Vector3d& p, double radius,
   }
 }
 
+SiteExtent usableExtent(const SiteSource& sites) {
+  SiteExtent e;
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const PlannerSite& site = sites.site(i);
+    if (!site.usable) continue;
+    e.x_lo = std::min(e.x_lo, site.position.x());
+    e.x_hi = std::max(e.x_hi, site.position.x());
+    e.z_lo = std::min(e.z_lo, site.position.z());
+    e.z_hi = std::max(e.z_hi, site.position.z());
+  }
+  return e;
+}
+
 FlatWallSites flatWallFor(const Scenario& s, double spines, double z_top, double spacing) {
   double x_min = 0.0, x_max = 0.0, z_min = 0.0;
   for (const auto& p : s.formation.positions) {

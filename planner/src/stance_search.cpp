@@ -131,6 +131,14 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
 
 namespace {
 
+// The rule that refused the most moves of a search, with its count; the search's own reason when
+// it refused none.
+std::string refusedMost(const SearchResult& found) {
+  if (found.rejections.empty()) return found.reason;
+  return found.rejections.front().first + " (" + std::to_string(found.rejections.front().second) +
+         " moves refused)";
+}
+
 // Why a search found no route, from the highest grip it reached (\p top_z, frame W) and the
 // rock above it: bare rock beyond a hop's reach blocks the band up to the next usable site;
 // usable rock within reach means the formation's rules stop it, the one refusing most named.
@@ -153,11 +161,8 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
     nr.reason = "bare rock: no usable grip site from z = " + formatNumber(top_z, 4) + " to " +
                 formatNumber(next, 4) + " m, beyond a hop's reach (" + formatNumber(reach, 3) +
                 " m)";
-  } else if (!found.rejections.empty()) {
-    nr.reason = found.rejections.front().first + " (" +
-                std::to_string(found.rejections.front().second) + " moves refused)";
   } else {
-    nr.reason = found.reason;
+    nr.reason = refusedMost(found);
   }
   return nr;
 }
@@ -166,18 +171,16 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
 // site, or a place with none within its radius.
 std::optional<NoRoute> unreachable(const SiteSource& sites, const ClimbGoal& goal, double goal_z,
                                    double start_z) {
-  double top_site = -std::numeric_limits<double>::infinity();
-  bool at_place = false;
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    if (!sites.site(i).usable) continue;
-    top_site = std::max(top_site, sites.site(i).position.z());
-    at_place = at_place || goal.fromPlace(sites.site(i).position) <= 0.0;
-  }
+  const double top_site = usableExtent(sites).z_hi;
   if (goal.isPlace()) {
-    if (at_place) return std::nullopt;
-    NoRoute nr{std::max(0.0, top_site - start_z), "no usable grip site lies within " + goal.text(),
-               std::nullopt, NoRouteCause::place_without_sites};
-    return nr;
+    for (std::size_t i = 0; i < sites.size(); ++i) {
+      if (sites.site(i).usable && goal.fromPlace(sites.site(i).position) <= 0.0) {
+        return std::nullopt;
+      }
+    }
+    return NoRoute{std::max(0.0, top_site - start_z),
+                   "no usable grip site lies within " + goal.text(), std::nullopt,
+                   NoRouteCause::place_without_sites};
   }
   if (top_site >= goal_z - 1e-9) return std::nullopt;
   return NoRoute{top_site - start_z,
@@ -185,18 +188,6 @@ std::optional<NoRoute> unreachable(const SiteSource& sites, const ClimbGoal& goa
                      " m) is above the highest usable grip site of the terrain (z = " +
                      formatNumber(top_site, 4) + " m)",
                  std::array<double, 2>{top_site, goal_z}, NoRouteCause::goal_above_sites};
-}
-
-// Why a search found no way to a place: the rule that refused most moves.
-NoRoute noRouteToPlace(const SearchResult& found, double highest_m) {
-  NoRoute nr;
-  nr.highest_m = highest_m;
-  nr.cause = NoRouteCause::refused_moves;
-  nr.reason = found.rejections.empty()
-                  ? found.reason
-                  : found.rejections.front().first + " (" +
-                        std::to_string(found.rejections.front().second) + " moves refused)";
-  return nr;
 }
 
 // Steps a search backs up from a hop that could not be solved exactly before it searches again.
@@ -363,7 +354,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
                                    ClimbGoal::ofHeight(found.reachable_top_z - lowest(from)), o);
           top_z = std::max(top_z, evidence.top_z);
         }
-        out.no_route = goal.isPlace() ? noRouteToPlace(evidence, top_z - lowest(start))
+        out.no_route = goal.isPlace() ? NoRoute{top_z - lowest(start), refusedMost(evidence),
+                                                std::nullopt, NoRouteCause::refused_moves}
                                       : noRouteOf(sites, evidence, top_z, lowest(start), goal_z,
                                                   o.rules.reach);
         if (goal.isPlace() && found.cut_off) {
@@ -423,7 +415,7 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
                                        r.no_route->highest_m > best.no_route->highest_m + 1e-9);
     if (r.status != PlanStatus::no_route || higher) best = std::move(r);
     if (best.status != PlanStatus::no_route) break;
-    // A goal above every usable site is out of reach from anywhere.
+    // A goal above every usable site, or a place without one, is out of reach from anywhere.
     if (best.no_route && (best.no_route->cause == NoRouteCause::goal_above_sites ||
                           best.no_route->cause == NoRouteCause::place_without_sites)) {
       break;

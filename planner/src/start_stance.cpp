@@ -13,26 +13,6 @@
 namespace cliffhop::planner {
 namespace {
 
-// The extent of the usable sites along the wall, frame W [m]; infinite bounds when none.
-struct Extent {
-  double x_lo{std::numeric_limits<double>::infinity()}, x_hi{-x_lo};
-  double z_lo{x_lo}, z_hi{-x_lo};
-  [[nodiscard]] bool empty() const { return !std::isfinite(z_lo); }
-};
-
-Extent usableExtent(const SiteSource& sites) {
-  Extent e;
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    const PlannerSite& site = sites.site(i);
-    if (!site.usable) continue;
-    e.x_lo = std::min(e.x_lo, site.position.x());
-    e.x_hi = std::max(e.x_hi, site.position.x());
-    e.z_lo = std::min(e.z_lo, site.position.z());
-    e.z_hi = std::max(e.z_hi, site.position.z());
-  }
-  return e;
-}
-
 // The moves of the layout to try, best first.
 std::vector<Eigen::Vector3d> shiftsToTry(const Scenario& s, const SiteSource& sites,
                                          const StartSearch& o) {
@@ -54,7 +34,7 @@ std::vector<Eigen::Vector3d> shiftsToTry(const Scenario& s, const SiteSource& si
   }
   // Along the foot: the layout's lowest robot from the lowest usable site up through the band,
   // lowest first, then nearest the layout's x; its robots anywhere within the sites' width.
-  const Extent rock = usableExtent(sites);
+  const SiteExtent rock = usableExtent(sites);
   if (rock.empty()) return out;
   const double x_lo = rock.x_lo, x_hi = rock.x_hi, z_lo = rock.z_lo;
   double px_lo = std::numeric_limits<double>::infinity(), px_hi = -px_lo, pz_lo = px_lo;
@@ -100,7 +80,7 @@ std::optional<std::uint32_t> nearestAlongWall(const SiteSource& sites, double x,
 // Where the layout lies outside the usable rock, when it does: "below the foot of the terrain
 // (its lowest usable grip site is at z = 0.05 m)"; empty when it overlaps the rock.
 std::string outsideTheRock(const Scenario& s, const SiteSource& sites, double radius) {
-  const Extent rock = usableExtent(sites);
+  const SiteExtent rock = usableExtent(sites);
   if (rock.empty()) return "the terrain has no usable grip site";
   const double x_lo = rock.x_lo, x_hi = rock.x_hi, z_lo = rock.z_lo, z_hi = rock.z_hi;
   const auto all = [&](auto outside) {
@@ -161,13 +141,14 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
       formation::resolveTetherEdges(s.tethers, s.formation.robots);
   StartStance out;
   std::map<std::string, std::size_t> failures;
-  // Returns whether the layout moved by d stands (with every tether slack, when asked); counts
-  // why not.
+  // Whether the layout moved by d is near a start already tried.
   auto avoided = [&o](const Eigen::Vector3d& d) {
     return std::any_of(o.avoid_W.begin(), o.avoid_W.end(), [&](const Eigen::Vector3d& a) {
       return std::hypot(d.x() - a.x(), d.z() - a.z()) < o.avoid_radius_m;
     });
   };
+  // Returns whether the layout moved by d stands (with every tether slack, when asked); counts
+  // why not.
   auto attempt = [&](const Eigen::Vector3d& d, bool slack, std::string& why) {
     if (avoided(d)) return false;
     ++out.tried;

@@ -5,7 +5,6 @@
 #include <limits>
 #include <queue>
 #include <unordered_map>
-#include <unordered_set>
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerData.h>
@@ -34,8 +33,6 @@ struct StanceHash {
     return static_cast<std::size_t>(h);
   }
 };
-
-using StanceSet = std::unordered_set<Stance, StanceHash>;
 
 struct Node {
   Stance stance;
@@ -69,19 +66,26 @@ double topOf(const ClimbProblem& p, const Stance& stance) {
 // Expansions between two progress reports within a segment.
 constexpr std::size_t kReportEvery = 500;
 
-// What a solve has seen over all its segments.
+// What a solve has seen over all its segments, from its start stance on.
 struct Tally {
+  Tally(const ClimbProblem& problem, const Stance& start, const ProgressFn& progress_fn)
+      : p(problem),
+        progress(progress_fn),
+        best_height(problem.heightClimbed(start)),
+        top_z(topOf(problem, start)),
+        start_to_go(problem.stanceToGo(start)),
+        best_to_go(start_to_go) {}
+
+  const ClimbProblem& p;
+  const ProgressFn& progress;
   std::size_t expansions{0};
   std::size_t generated{0};
-  double best_height{0.0};  // highest lowest-robot height above the start [m]
-  double top_z{0.0};        // highest grip, frame W [m]
-  double start_to_go{0.0};  // the start stance's distance to go [m]
-  double best_to_go{0.0};   // the least distance to go of a stance reached [m]
-  const ProgressFn* progress{nullptr};
-  const ClimbGoal* goal{nullptr};
-  double goal_height{0.0};  // [m]
+  double best_height;  // highest lowest-robot height above the start [m]
+  double top_z;        // highest grip, frame W [m]
+  double start_to_go;  // the start stance's distance to go [m]
+  double best_to_go;   // the least distance to go of a stance reached [m]
 
-  void reached(const ClimbProblem& p, const Stance& stance) {
+  void reached(const Stance& stance) {
     best_height = std::max(best_height, p.heightClimbed(stance));
     best_to_go = std::min(best_to_go, p.stanceToGo(stance));
     top_z = std::max(top_z, topOf(p, stance));
@@ -90,24 +94,24 @@ struct Tally {
   // Tell the progress callback how far the climb has got: the height of the lowest robot of
   // the goal's, or for a place, the distance still to go.
   void report() const {
-    if (progress == nullptr || !*progress) return;
+    if (!progress) return;
     const std::string expanded = ", " + std::to_string(expansions) + " stances expanded";
-    if (goal != nullptr && goal->isPlace()) {
+    if (p.goal().isPlace()) {
       const double share = start_to_go > 0.0 ? 1.0 - best_to_go / start_to_go : 1.0;
-      (*progress)(std::clamp(share, 0.0, 1.0), formatNumber(best_to_go, 3) + " m to go of " +
-                                                   formatNumber(start_to_go, 4) + expanded);
+      progress(std::clamp(share, 0.0, 1.0), formatNumber(best_to_go, 3) + " m to go of " +
+                                                formatNumber(start_to_go, 4) + expanded);
       return;
     }
-    const double share = goal_height > 0.0 ? std::min(1.0, best_height / goal_height) : 1.0;
-    (*progress)(share, formatNumber(best_height, 3) + " of " + formatNumber(goal_height, 4) + " m" +
-                           expanded);
+    const double goal = p.goalHeight();
+    const double share = goal > 0.0 ? std::min(1.0, best_height / goal) : 1.0;
+    progress(share,
+             formatNumber(best_height, 3) + " of " + formatNumber(goal, 4) + " m" + expanded);
   }
 };
 
 // One segment of the receding horizon: weighted A* over the stance graph from a committed
 // stance until a stance has at most `target` still to go. Successors are the candidate hops of
-// the lowest robots that have one, `at_once` of them together; a stance in `dead` (proved to
-// lead nowhere at this weight) is not entered.
+// the lowest robots that have one, `at_once` of them together.
 class SegmentSearch {
  public:
   struct Outcome {
@@ -134,7 +138,7 @@ class SegmentSearch {
   SegmentSearch& operator=(const SegmentSearch&) = delete;
 
   Outcome run(const Stance& from, double target, double weight, std::size_t budget,
-              const StanceSet& dead, const ob::PlannerTerminationCondition& ptc, Tally& tally) {
+              const ob::PlannerTerminationCondition& ptc, Tally& tally) {
     nodes_.assign(1, Node{from, 0.0, -1});
     index_.clear();
     index_.emplace(from, 0);
@@ -151,26 +155,21 @@ class SegmentSearch {
       if (closed_.size() <= uid) closed_.resize(uid + 1, 0);
       closed_[uid] = 1;
       const Stance& stance = nodes_[uid].stance;
-      tally.reached(p_, stance);
+      tally.reached(stance);
       space_.set(a_, stance);
       if (p_.stanceToGo(stance) <= target + 1e-12 || goal_.isSatisfied(a_)) return {pathTo(id)};
       if (++expanded > budget) return {};
       if (++tally.expansions % kReportEvery == 0) tally.report();
-      expand(id, weight, dead, tally);
+      expand(id, weight, tally);
     }
     return {{}, open_.empty()};
-  }
-
-  // The stances the last run reached; when it was exhausted, none of them leads to its target.
-  void reachedInto(StanceSet& out) const {
-    for (const Node& n : nodes_) out.insert(n.stance);
   }
 
  private:
   // The successors of node \p id into the open list: every choice of at_once movers among the
   // lowest robots that have a move (one with none is passed over for the next lowest, so that
   // the others may open the way for it), times their candidate landings.
-  void expand(long id, double weight, const StanceSet& dead, Tally& tally) {
+  void expand(long id, double weight, Tally& tally) {
     const Stance stance = nodes_[static_cast<std::size_t>(id)].stance;
     movers_.clear();
     per_mover_.clear();
@@ -195,7 +194,7 @@ class SegmentSearch {
               per_mover_[m][digit[static_cast<std::size_t>(k)]].site;
         }
         ++tally.generated;
-        offer(id, std::move(next), weight, dead);
+        offer(id, std::move(next), weight);
         int k = at_once_ - 1;
         while (k >= 0) {
           const auto m = static_cast<std::size_t>(combo[static_cast<std::size_t>(k)]);
@@ -208,10 +207,10 @@ class SegmentSearch {
     }
   }
 
-  // Stance \p next as a successor of node \p id (whose stance is in a_), when it is new, not a
-  // known dead end, and the motion to it is valid.
-  void offer(long id, Stance next, double weight, const StanceSet& dead) {
-    if (index_.count(next) != 0 || dead.count(next) != 0) return;
+  // Stance \p next as a successor of node \p id (whose stance is in a_), when it is new and the
+  // motion to it is valid.
+  void offer(long id, Stance next, double weight) {
+    if (index_.count(next) != 0) return;
     space_.set(b_, next);
     if (!si_->checkMotion(a_, b_)) return;
     const double g = nodes_[static_cast<std::size_t>(id)].g;
@@ -337,13 +336,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   SegmentSearch search(si_, *goal, *pdef_->getOptimizationObjective());
   std::vector<Stance> committed{
       Stance(space->stance(start_state).begin(), space->stance(start_state).end())};
-  Tally tally;
-  tally.best_height = p.heightClimbed(committed.front());
-  tally.top_z = topOf(p, committed.front());
-  tally.start_to_go = tally.best_to_go = p.stanceToGo(committed.front());
-  tally.progress = &progress_;
-  tally.goal = &p.goal();
-  tally.goal_height = p.goalHeight();
+  Tally tally(p, committed.front(), progress_);
   std::vector<std::size_t> segment_starts;         // index in committed where each segment began
   std::vector<Stance> best_committed = committed;  // the farthest any attempt got
   double horizon = horizon_;
@@ -353,12 +346,10 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
   std::vector<std::size_t> stuck_starts;
   std::string stuck;
   bool reached = goal->isSatisfied(start_state);
-  const StanceSet dead;
   while (!reached && !ptc()) {
     const Stance& from = committed.back();
     const double target = horizon > 0.0 ? std::max(0.0, p.stanceToGo(from) - horizon) : 0.0;
-    SegmentSearch::Outcome seg =
-        search.run(from, target, weight, max_expansions_, dead, ptc, tally);
+    SegmentSearch::Outcome seg = search.run(from, target, weight, max_expansions_, ptc, tally);
     if (!seg.stances.empty()) {
       segment_starts.push_back(committed.size() - 1);
       committed.insert(committed.end(), seg.stances.begin(), seg.stances.end());

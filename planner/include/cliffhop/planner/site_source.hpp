@@ -6,6 +6,7 @@
 /// vertical wall used when no terrain is given.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -74,6 +75,16 @@ class FlatWallSites final : public SiteSource {
   int nx_{0}, nz_{0};
   std::vector<PlannerSite> sites_;
 };
+
+/// The extent of the usable sites along the wall, frame W [m]; infinite bounds when none.
+struct SiteExtent {
+  double x_lo{std::numeric_limits<double>::infinity()}, x_hi{-x_lo};
+  double z_lo{x_lo}, z_hi{-x_lo};
+  [[nodiscard]] bool empty() const { return !(z_lo <= z_hi); }
+};
+
+/// The extent of \p sites' usable sites.
+[[nodiscard]] SiteExtent usableExtent(const SiteSource& sites);
 
 /// The flat wall of a climb of \p scenario's formation: sites every \p spacing [m] from 1 m
 /// either side of the formation and 0.5 m below its lowest robot up to \p z_top [m], each
