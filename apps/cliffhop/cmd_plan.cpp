@@ -223,7 +223,9 @@ void printSummary(const planner::PlanResult& r, const std::string& cliff, double
   }
   std::cout << " (planned in " << formatNumber(seconds, 3) << " s";
   if (r.repairs > 0) {
-    std::cout << "; " << r.repairs << " hops replanned round, no exact solve made them";
+    std::cout
+        << "; " << r.repairs
+        << " hops replanned round: no exact solve made them, or flown they took a tether taut";
   }
   std::cout << ")\n";
   const Flown flown = flownOf(plan);

@@ -1,11 +1,52 @@
 #include "cliffhop/planner/exact_hop.hpp"
 
+#include <algorithm>
+#include <array>
+
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/hop/hop_replay.hpp"
 #include "cliffhop/hop/hop_shooting.hpp"
 
 namespace cliffhop::planner {
+
+namespace {
+
+// The centre every kFlownPathInterval s from take-off, and at the end, of a replay that recorded
+// every step: cubic Hermite between steps on position and velocity (exact on a coast's
+// parabola, where the integrator's steps are longest).
+std::vector<Eigen::Vector3d> resample(const std::vector<hop::ReplaySample>& steps) {
+  std::vector<Eigen::Vector3d> out;
+  if (steps.empty()) return out;
+  const double t_end = steps.back().t;
+  std::size_t i = 0;
+  for (int k = 0;; ++k) {
+    const double t = k * kFlownPathInterval;
+    if (t > t_end) break;
+    while (i + 1 < steps.size() && steps[i + 1].t < t) ++i;
+    if (i + 1 >= steps.size()) {
+      out.push_back(steps.back().state.p_W);
+      continue;
+    }
+    const hop::ReplaySample& a = steps[i];
+    const hop::ReplaySample& b = steps[i + 1];
+    const double h = b.t - a.t;
+    if (!(h > 0.0)) {
+      out.push_back(b.state.p_W);
+      continue;
+    }
+    const double u = std::clamp((t - a.t) / h, 0.0, 1.0);
+    const double u2 = u * u, u3 = u2 * u;
+    out.push_back((2 * u3 - 3 * u2 + 1) * a.state.p_W + (u3 - 2 * u2 + u) * h * a.state.v_W +
+                  (-2 * u3 + 3 * u2) * b.state.p_W + (u3 - u2) * h * b.state.v_W);
+  }
+  if (out.empty() || t_end > (static_cast<double>(out.size()) - 1.0) * kFlownPathInterval) {
+    out.push_back(steps.back().state.p_W);
+  }
+  return out;
+}
+
+}  // namespace
 
 hop::HopOptimizerOptions exactHopOptions() {
   hop::HopOptimizerOptions options;
@@ -28,8 +69,10 @@ hop::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
 
 std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
                                         std::uint32_t from, std::uint32_t to, double mass,
-                                        double start_time, std::string& why, HopRefusal* refusal) {
+                                        double start_time, std::string& why, HopRefusal* refusal,
+                                        std::vector<Eigen::Vector3d>* flown_path) {
   if (refusal) *refusal = HopRefusal::none;
+  if (flown_path) flown_path->clear();
   const double r = s.robot.radius();
   hop::HopRequest req = scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
   req.terrain = sites.clearance();
@@ -78,7 +121,60 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
     ph.flown_miss = flown.landing_error;
     ph.flown_pointing_error_deg = flown.max_pointing_error_deg;
   }
+  if (flown_path) {
+    // As the simulation flies it: guided to the site. Every integrator step recorded.
+    hop::ReplayOptions guided;
+    guided.guided = true;
+    guided.sample_interval = 1e-9;
+    const hop::HopReplay path = hop::replayHop(hop, req, guided);
+    if (path.ok) *flown_path = resample(path.samples);
+  }
   return ph;
+}
+
+std::optional<TautFlight> tautAlongFlights(const formation::TetherParams& tethers,
+                                           std::vector<Eigen::Vector3d> centres,
+                                           std::span<const int> movers,
+                                           std::span<const std::vector<Eigen::Vector3d>> paths,
+                                           double interval, double reach) {
+  const std::vector<std::array<int, 2>> edges =
+      formation::resolveTetherEdges(tethers, static_cast<int>(centres.size()));
+  // Each mover's tethers: the ones it ends, and all of the hub's when it is tied to the hub.
+  std::vector<std::vector<std::array<int, 2>>> own(movers.size());
+  for (std::size_t j = 0; j < movers.size(); ++j) {
+    const int node = movers[j] + 1;
+    bool hub = false;
+    for (const std::array<int, 2>& e : edges) {
+      if (e[0] != node && e[1] != node) continue;
+      if (e[0] == 0 || e[1] == 0) {
+        hub = true;
+      } else {
+        own[j].push_back(e);
+      }
+    }
+    if (hub) {
+      for (const std::array<int, 2>& e : edges) {
+        if (e[0] == 0 || e[1] == 0) own[j].push_back(e);
+      }
+    }
+  }
+  std::size_t samples = 0;
+  for (const std::vector<Eigen::Vector3d>& path : paths) samples = std::max(samples, path.size());
+  std::optional<TautFlight> worst;
+  for (std::size_t i = 0; i < samples; ++i) {
+    for (std::size_t j = 0; j < movers.size() && j < paths.size(); ++j) {
+      if (paths[j].empty()) continue;
+      centres[static_cast<std::size_t>(movers[j])] = paths[j][std::min(i, paths[j].size() - 1)];
+    }
+    for (std::size_t j = 0; j < movers.size(); ++j) {
+      if (own[j].empty()) continue;
+      const double span = formation::slackSpan(centres, own[j]);
+      if (span > reach && (!worst || span > worst->span)) {
+        worst = TautFlight{movers[j], span, static_cast<double>(i) * interval};
+      }
+    }
+  }
+  return worst;
 }
 
 }  // namespace cliffhop::planner

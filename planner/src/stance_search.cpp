@@ -203,11 +203,14 @@ struct Checkpoint {
 // Solve the hops of path[1..] exactly onto \p plan, the robots at \p mass [kg] and the clock at
 // \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), its
 // robot in \p failed_robot and why in \p why; \p before, when given, gets the checkpoint
-// before every step (index k - 1 for step k). \p progress hears of the hops solved.
+// before every step (index k - 1 for step k). \p progress hears of the hops solved. A step
+// whose robots, flying their exact hops, take a tether of theirs beyond \p flown_reach [m] fails
+// too (negative: not checked).
 std::size_t solvePath(const Scenario& s, const SiteSource& sites,
                       const std::vector<SearchStep>& path, Plan& plan, std::vector<double>& mass,
                       double& clock, int& failed_robot, std::string& why,
-                      std::vector<Checkpoint>* before = nullptr, const ProgressFn& progress = {}) {
+                      std::vector<Checkpoint>* before = nullptr, const ProgressFn& progress = {},
+                      double flown_reach = -1.0) {
   std::size_t total = 0;
   for (std::size_t k = 1; k < path.size(); ++k) total += path[k].robots.size();
   std::size_t solved = 0;
@@ -223,10 +226,13 @@ std::size_t solvePath(const Scenario& s, const SiteSource& sites,
     const SearchStep& step = path[k];
     double longest = 0.0;
     std::vector<PlannedHop> hops;
-    for (int robot : step.robots) {
+    std::vector<std::vector<Eigen::Vector3d>> flown(step.robots.size());
+    for (std::size_t j = 0; j < step.robots.size(); ++j) {
+      const int robot = step.robots[j];
       const auto r = static_cast<std::size_t>(robot);
       std::optional<PlannedHop> hop =
-          solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why);
+          solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why,
+                        nullptr, flown_reach >= 0.0 ? &flown[j] : nullptr);
       if (!hop) {
         failed_robot = robot;
         return k;
@@ -234,6 +240,24 @@ std::size_t solvePath(const Scenario& s, const SiteSource& sites,
       hop->contingency_margin = step.contingency_margin;
       longest = std::max(longest, hop->duration);
       hops.push_back(std::move(*hop));
+    }
+    if (flown_reach >= 0.0) {
+      // The search kept the tethers slack along the chords; the robots fly their own paths.
+      std::vector<Eigen::Vector3d> centres;
+      for (std::uint32_t site : prev.stance) {
+        centres.push_back(sites.robotCentre(site, s.robot.radius()));
+      }
+      if (const auto taut = tautAlongFlights(s.tethers, std::move(centres), step.robots, flown,
+                                             kFlownPathInterval, flown_reach)) {
+        failed_robot = taut->robot;
+        const Eigen::Vector3d& p =
+            sites.site(step.stance[static_cast<std::size_t>(taut->robot)]).position;
+        why = "robot " + std::to_string(taut->robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) +
+              ", " + formatNumber(p.z(), 4) + "), flown, needs its tethers " +
+              formatNumber(taut->span, 4) + " m long " + formatNumber(taut->time, 3) +
+              " s after take-off to stay slack: " + std::string(kTautInFlight);
+        return k;
+      }
     }
     for (PlannedHop& h : hops) {
       mass[static_cast<std::size_t>(h.robot - 1)] -= h.propellant;
@@ -339,7 +363,10 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     std::string why;
     std::vector<Checkpoint> before;
     const std::size_t failed =
-        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before, progress);
+        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before, progress,
+                  o.rules.flight_slack >= 0.0 && o.rules.flown_slack >= 0.0
+                      ? s.tethers.rest_length + o.rules.flight_slack + o.rules.flown_slack
+                      : -1.0);
     if (failed == 0) {
       out.status = found.status;
       if (!out.solved()) out.reason = found.reason;

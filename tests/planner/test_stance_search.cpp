@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "cliffhop/planner/exact_hop.hpp"
 #include "cliffhop/planner/start_stance.hpp"
 #include "masked_wall.hpp"
 
@@ -322,6 +323,69 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
   EXPECT_EQ(plan.repairs, 0);
   EXPECT_EQ(plan.plan.hops.size(), free.path.size() - 1);
   EXPECT_GE(plan.plan.totals.height_climbed, 3.0);
+}
+
+// The length robot r's tethers need at most, flying hop \p h of \p plan from the stance it
+// leaves (the plan's hops before it), to stay slack [m].
+double flownSpan(const Scenario& s, const SiteSource& sites, const Plan& plan, std::size_t h) {
+  std::vector<std::uint32_t> stance;
+  for (long site : plan.start_sites) stance.push_back(static_cast<std::uint32_t>(site));
+  for (std::size_t k = 0; k < h; ++k) {
+    stance[static_cast<std::size_t>(plan.hops[k].robot - 1)] =
+        static_cast<std::uint32_t>(plan.hops[k].to_site);
+  }
+  const PlannedHop& hop = plan.hops[h];
+  const int r = hop.robot - 1;
+  std::string why;
+  std::vector<Eigen::Vector3d> path;
+  const auto again = solveExactHop(s, sites, r, stance[static_cast<std::size_t>(r)],
+                                   static_cast<std::uint32_t>(hop.to_site), hop.mass_before, 0.0,
+                                   why, nullptr, &path);
+  EXPECT_TRUE(again) << why;
+  std::vector<Eigen::Vector3d> centres;
+  for (std::uint32_t site : stance) centres.push_back(sites.robotCentre(site, s.robot.radius()));
+  const std::vector<int> movers{r};
+  const std::vector<std::vector<Eigen::Vector3d>> paths{path};
+  const auto taut = tautAlongFlights(s.tethers, centres, movers, paths, kFlownPathInterval, 0.0);
+  return taut ? taut->span : 0.0;
+}
+
+TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
+  // Three robots in a chain on the flat wall. The search keeps each flying robot's tether
+  // within its rest length along the chord of the hop, and lands some robots with a tether at
+  // its rest length: flown, the hop's arc comes into the site past the chord and takes the
+  // tether taut by millimetres. Checked along the flown paths (the default), those hops are
+  // planned round, and every hop of the plan is flown with its tethers slack.
+  Scenario s = defaultScenario();
+  s.tethers.topology = formation::TetherTopology::kChain;
+  s.formation.robots = 3;
+  s.formation.positions.clear();
+  s.resolve();
+  const FlatWallSites sites(-0.5, 4.0, -0.2, 8.0, 0.05,
+                            formation::GripCapacity::isotropic(45.0, 0.1));
+  std::string why;
+  const std::vector<std::uint32_t> start = layoutStance(s, sites, 0.05, why);
+  ASSERT_EQ(start.size(), 3u) << why;
+  const double rest = s.tethers.rest_length;
+  SearchOptions unchecked;
+  unchecked.rules.flown_slack = -1.0;
+  const PlanResult loose = planClimb(s, sites, marsTable(), start, 4.0, unchecked, "propellant");
+  ASSERT_TRUE(loose.solved()) << loose.reason;
+  EXPECT_EQ(loose.repairs, 0);
+  double loose_worst = 0.0;
+  for (std::size_t h = 0; h < loose.plan.hops.size(); ++h) {
+    loose_worst = std::max(loose_worst, flownSpan(s, sites, loose.plan, h));
+  }
+  EXPECT_GT(loose_worst, rest);         // taut...
+  EXPECT_LT(loose_worst, rest + 0.02);  // ...by less than 2 cm: flown as solved
+  const PlanResult checked =
+      planClimb(s, sites, marsTable(), start, 4.0, SearchOptions{}, "propellant");
+  ASSERT_TRUE(checked.solved()) << checked.reason;
+  EXPECT_GT(checked.repairs, 0);
+  for (std::size_t h = 0; h < checked.plan.hops.size(); ++h) {
+    EXPECT_LE(flownSpan(s, sites, checked.plan, h), rest) << "hop " << h + 1;
+  }
+  EXPECT_GE(checked.plan.totals.height_climbed, 4.0);
 }
 
 TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {

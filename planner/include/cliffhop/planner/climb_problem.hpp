@@ -69,6 +69,16 @@ struct ClimbRules {
   /// ball of the rest length plus this, and robots tied to each other lie within it [m].
   /// Negative: no such rule.
   double flight_slack{0.0};
+  /// The same rule along the paths the robots fly, checked once each hop is solved exactly
+  /// (solveExactHop's flown path: the 6-DOF model, the PD loop within the wheels' limits,
+  /// guided to the site): a tether of a flying robot may reach this much farther along it than
+  /// flight_slack lets it along the chords [m]. A hop that breaks it is planned round as one
+  /// no solve makes (planClimb). A thrust that turns faster than the wheels follow takes the
+  /// robot decimetres off its arc and snatches the robot at the tether's other end off its
+  /// grip; an arc that comes into its site a centimetre past the chord pulls its neighbour by a
+  /// few newtons (400 N/m tethers: 15 N at a landing 4 cm past), which the stance checked at
+  /// the site never sees. Negative, or flight_slack negative: the flown paths are not checked.
+  double flown_slack{0.0};
   /// Hops the search must not take, (from site << 32) | to site, sorted: hops whose exact
   /// solve failed, for the search that plans round them.
   std::vector<std::uint64_t> banned_hops{};

@@ -3,12 +3,18 @@
 /// A planned hop solved exactly: the search and the fixed gait choose where a robot hops, this
 /// optimises the hop (Ipopt, with the terrain's clearance, at full thrust or else throttled;
 /// NLopt's shooting where Ipopt does not converge) at the robot's mass and makes it a hop of the
-/// plan, with its thrust profile.
+/// plan, with its thrust profile; and the path the robot flies it on, to check that its tethers
+/// stay slack on the way.
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
+#include <Eigen/Core>
+
+#include "cliffhop/formation/tether_params.hpp"
 #include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/planner/plan.hpp"
 #include "cliffhop/planner/scenario.hpp"
@@ -43,14 +49,44 @@ enum class HopRefusal {
   out_of_propellant,  ///< the hop needs more propellant than the robot has left
 };
 
+/// Spacing of the points of a hop's flown path (solveExactHop's \p flown_path) [s]: 3 to 6 cm
+/// apart at the 1.5 to 3 m/s of a hop.
+inline constexpr double kFlownPathInterval = 0.02;
+
 /// Robot \p robot (0-based) hopping from site \p from to site \p to at take-off mass \p mass
 /// [kg], starting at \p start_time [s]. Nothing, with \p why set (and \p refusal, when
 /// given), when the hop cannot be made or needs more propellant than the robot has left.
-[[nodiscard]] std::optional<PlannedHop> solveExactHop(const Scenario& scenario,
-                                                      const SiteSource& sites, int robot,
-                                                      std::uint32_t from, std::uint32_t to,
-                                                      double mass, double start_time,
-                                                      std::string& why,
-                                                      HopRefusal* refusal = nullptr);
+/// \p flown_path, when given, gets the robot's centre every kFlownPathInterval s from take-off,
+/// and at touchdown, as `cliffhop simulate` flies the hop by default, alone: the profile in the
+/// 6-DOF model, the PD loop steering the engine within the wheels' limits and the landing
+/// guidance correcting it (hop_replay.hpp, guided). Empty when that flight fails.
+[[nodiscard]] std::optional<PlannedHop> solveExactHop(
+    const Scenario& scenario, const SiteSource& sites, int robot, std::uint32_t from,
+    std::uint32_t to, double mass, double start_time, std::string& why,
+    HopRefusal* refusal = nullptr, std::vector<Eigen::Vector3d>* flown_path = nullptr);
+
+/// Where flying robots take one of their tethers taut (tautAlongFlights).
+struct TautFlight {
+  /// The flying robot whose tethers they are (0-based).
+  int robot{0};
+  /// How long its tethers must be to stay slack there (formation::slackSpan) [m].
+  double span{0.0};
+  /// When, since take-off [s].
+  double time{0.0};
+};
+
+/// Whether the robots \p movers (0-based) can fly \p paths with their tethers slack: the
+/// others grip at \p centres (robot centres [m], robot r at index r; the movers' entries are
+/// where they take off), \p paths holds each mover's centre every \p interval s from take-off
+/// (a path that has ended holds its last point). A mover's tethers are those it ends and, when
+/// it is tied to the hub, every tether of the hub: they can all be slack while the robots tied
+/// to each other are within \p reach [m] and those tied to the hub fit in a ball of radius
+/// \p reach. A tether between two gripping robots is not looked at (the stance's statics hold
+/// it). Nothing when every mover's tethers stay within reach; else the mover, the place and
+/// the time where they need the most length.
+[[nodiscard]] std::optional<TautFlight> tautAlongFlights(
+    const formation::TetherParams& tethers, std::vector<Eigen::Vector3d> centres,
+    std::span<const int> movers, std::span<const std::vector<Eigen::Vector3d>> paths,
+    double interval, double reach);
 
 }  // namespace cliffhop::planner

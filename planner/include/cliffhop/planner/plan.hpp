@@ -128,7 +128,9 @@ struct PlanResult {
   PlanStatus status{PlanStatus::no_route};
   std::string reason;  ///< when not solved: where the planner stopped and why
   Plan plan;           ///< the hops planned (up to where it stopped, when not solved)
-  int repairs{0};      ///< hops the search planned round because no exact solve made them
+  /// Hops the search planned round: no exact solve made them, or flown they took a tether of
+  /// their robot taut (ClimbRules::flown_slack).
+  int repairs{0};
   /// When status is no_route (or time_limit): how far the search got, and what stopped it.
   std::optional<NoRoute> no_route;
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }

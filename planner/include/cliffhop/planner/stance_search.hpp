@@ -100,7 +100,9 @@ struct SearchResult {
 }
 
 /// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass;
-/// the hops of one step start together, the next step when the last of them has landed.
+/// the hops of one step start together, the next step when the last of them has landed. Their
+/// flown paths are not checked (ClimbRules::flown_slack): there is no search here to plan round
+/// a hop; planClimb does.
 [[nodiscard]] PlanResult planFromSearch(const Scenario& scenario, const SiteSource& sites,
                                         const SearchResult& search, double goal_height,
                                         const std::string& planner_name,
@@ -110,12 +112,13 @@ struct SearchResult {
 inline constexpr int kMaxRepairs = 100;
 
 /// Search and solve: searchStances, then every hop of its path solved exactly
-/// (planFromSearch's hops); a hop that cannot be solved is banned and the search goes on
-/// from the stance before it, up to \p max_repairs times. The plan's totals count every hop;
-/// a height goal is measured from \p start's lowest site throughout (the plan's goal_height:
-/// for a place, its centre's height above that site). A goal no search can reach (above every
-/// usable site; a place with none) is a no-route at once. \p progress hears of the search and
-/// then of the exact hops solved.
+/// (planFromSearch's hops); a hop that cannot be solved, or whose flown path takes a tether of
+/// its robot taut (ClimbRules::flown_slack, solveExactHop's flown path, tautAlongFlights), is
+/// banned and the search goes on from a few stances before it, up to \p max_repairs times. The
+/// plan's totals count every hop; a height goal is measured from \p start's lowest site
+/// throughout (the plan's goal_height: for a place, its centre's height above that site). A goal
+/// no search can reach (above every usable site; a place with none) is a no-route at once.
+/// \p progress hears of the search and then of the exact hops solved.
 [[nodiscard]] PlanResult planClimb(const Scenario& scenario, const SiteSource& sites,
                                    const HopCostModel& costs,
                                    const std::vector<std::uint32_t>& start, const ClimbGoal& goal,
