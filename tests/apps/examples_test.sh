@@ -33,14 +33,6 @@ for example in "$src"/examples/*.yaml; do
       continue
     fi
     "$bin" simulate "$plan" --json >"$tmp/sim" 2>"$tmp/err"
-    if [ "$name-$wall" = moon-6-chain-cliff ]; then
-      # Planned, but in the simulation an anchor the planner's statics rate within its grip
-      # lets go as the tethers pull dynamically (robot 3 at 35 s, 42.7 N of tension), and the
-      # cascade takes the formation down: the planner and the simulator disagree here, and
-      # the test says so instead of hiding the case.
-      python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('  moon-6-chain on the cliff (not counted): simulation succeeded:', d['succeeded'])" "$tmp/sim"
-      continue
-    fi
     if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d['succeeded'] else 1)" "$tmp/sim"; then
       passed=$((passed + 1))
     else
