@@ -65,6 +65,7 @@ class NodeWalker {
   }
 
   [[nodiscard]] std::size_t nodes() const { return nodes_; }
+  [[nodiscard]] std::size_t position() const { return pos_; }
 
  private:
   const char* take(std::size_t n) {
@@ -157,10 +158,11 @@ std::size_t parseHeader(const std::string& bytes, const std::string& name, Octre
 
 }  // namespace
 
-std::unique_ptr<octomap::OcTree> parseOctree(const std::string& bytes, const std::string& name,
-                                             OctreeFileInfo* info_out) {
+OctreeFileInfo checkOctree(const std::string& bytes, const std::string& name,
+                           std::size_t* data_offset) {
   OctreeFileInfo info;
   const std::size_t data = parseHeader(bytes, name, info);
+  std::size_t end = data;
   if (info.nodes > 0) {
     NodeWalker w(bytes, data, name);
     if (info.binary) {
@@ -173,7 +175,23 @@ std::unique_ptr<octomap::OcTree> parseOctree(const std::string& bytes, const std
                            " nodes, its data holds " + std::to_string(w.nodes()),
                        "", name);
     }
+    end = w.position();
   }
+  // OctoMap's readers stop at the tree's last node and ignore the rest: junk, or a second tree
+  // appended, would be dropped without a word.
+  if (end != bytes.size()) {
+    throw InputError("is corrupt: " + std::to_string(bytes.size() - end) +
+                         " bytes follow the end of its octree data",
+                     "", name);
+  }
+  if (data_offset != nullptr) *data_offset = data;
+  return info;
+}
+
+std::unique_ptr<octomap::OcTree> parseOctree(const std::string& bytes, const std::string& name,
+                                             OctreeFileInfo* info_out) {
+  std::size_t data = 0;
+  const OctreeFileInfo info = checkOctree(bytes, name, &data);
   // Checked: OctoMap's own node readers parse it (from the data, so they print nothing).
   std::istringstream in(bytes);
   in.seekg(static_cast<std::streamoff>(data));

@@ -6,12 +6,15 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <mutex>
+#include <string>
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/terrain/octree_file.hpp"
 #include "cliffhop/terrain/scanned_terrain.hpp"
 #include "cliffhop/terrain/site_file.hpp"
+#include "read_file.hpp"
 
 namespace cliffhop::terrain {
 
@@ -24,12 +27,24 @@ std::vector<Eigen::Vector3d> positionsOf(const std::vector<GripSite>& sites) {
 }
 }  // namespace
 
-Terrain::Terrain()
-    : tree_(std::make_shared<octomap::OcTree>(0.1)), field_(std::make_shared<HeightField>()) {}
+struct Terrain::OctreeStore {
+  std::once_flag built;
+  std::shared_ptr<octomap::OcTree> tree;
+  std::string bytes;  // checked octree file, until the tree is built from it
+  std::string name;
+
+  explicit OctreeStore(std::shared_ptr<octomap::OcTree> t) : tree(std::move(t)) {
+    std::call_once(built, [] {});
+  }
+  OctreeStore(std::string b, std::string n) : bytes(std::move(b)), name(std::move(n)) {}
+};
+
+Terrain::Terrain() : Terrain(std::make_shared<octomap::OcTree>(0.1), std::make_shared<HeightField>(), {}, {}, {}) {}
 
 Terrain::Terrain(std::shared_ptr<octomap::OcTree> tree, std::shared_ptr<const HeightField> field,
                  std::vector<RegionClass> classes, std::vector<GripSite> sites, SiteParams params)
-    : tree_(std::move(tree)),
+    : tree_(std::make_shared<OctreeStore>(std::move(tree))),
+      resolution_(tree_->tree->getResolution()),
       field_(std::move(field)),
       classes_(std::move(classes)),
       sites_(std::move(sites)),
@@ -42,7 +57,14 @@ Terrain::~Terrain() = default;
 Terrain::Terrain(Terrain&&) noexcept = default;
 Terrain& Terrain::operator=(Terrain&&) noexcept = default;
 
-double Terrain::resolution() const { return tree_->getResolution(); }
+std::shared_ptr<const octomap::OcTree> Terrain::sharedOctree() const {
+  OctreeStore& store = *tree_;
+  std::call_once(store.built, [&store] {
+    store.tree = parseOctree(store.bytes, store.name);
+    std::string().swap(store.bytes);
+  });
+  return store.tree;
+}
 
 SignedDistance Terrain::clearance(double max_search) const {
   return HeightField::clearance(field_, max_search);
@@ -50,25 +72,33 @@ SignedDistance Terrain::clearance(double max_search) const {
 
 Terrain Terrain::load(const std::filesystem::path& path, const MicrospineParams& spines,
                       const SiteParams& params) {
-  std::shared_ptr<octomap::OcTree> tree = readOctree(path);
+  std::string bytes = detail::readWholeFile(path, "octree file");
   const std::filesystem::path sites_path = siteFilePath(path);
   std::error_code ec;
   if (!std::filesystem::exists(sites_path, ec)) {
+    std::shared_ptr<octomap::OcTree> tree = parseOctree(bytes, path.string());
     ImportParams ip;
     ip.resolution = tree->getResolution();
     ip.sites = params;
     return terrainFromOctree(std::move(tree), ip, spines);
   }
+  const OctreeFileInfo info = checkOctree(bytes, path.string());
   SiteFileContents c = readSiteFile(sites_path);
-  if (std::abs(c.resolution - tree->getResolution()) > 1e-9 * c.resolution) {
+  if (std::abs(c.resolution - info.resolution) > 1e-9 * c.resolution) {
     throw InputError("belongs to an octree of resolution " + formatNumber(c.resolution) +
-                         " m, but " + path.string() + " has " +
-                         formatNumber(tree->getResolution()) + " m",
+                         " m, but " + path.string() + " has " + formatNumber(info.resolution) +
+                         " m",
                      "", sites_path.string());
   }
-  auto field = std::make_shared<const HeightField>(std::move(c.height_field));
-  return Terrain(std::move(tree), std::move(field), std::move(c.classes), std::move(c.sites),
-                 c.params);
+  Terrain t;
+  t.tree_ = std::make_shared<OctreeStore>(std::move(bytes), path.string());
+  t.resolution_ = info.resolution;
+  t.field_ = std::make_shared<const HeightField>(std::move(c.height_field));
+  t.classes_ = std::move(c.classes);
+  t.sites_ = std::move(c.sites);
+  t.params_ = c.params;
+  t.index_ = SiteIndex(positionsOf(t.sites_), 0.0);
+  return t;
 }
 
 void Terrain::save(const std::filesystem::path& path) const {
@@ -87,7 +117,7 @@ void Terrain::save(const std::filesystem::path& path) const {
   const std::filesystem::path sites_path = siteFilePath(path);
   writeSiteFile(c, sites_path);
   try {
-    writeOctree(*tree_, path);
+    writeOctree(octree(), path);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(sites_path, ec);
@@ -98,11 +128,12 @@ void Terrain::save(const std::filesystem::path& path) const {
 TerrainStats Terrain::stats() const {
   TerrainStats s;
   s.resolution = resolution();
-  s.octree_nodes = tree_->size();
+  const octomap::OcTree& tree = octree();
+  s.octree_nodes = tree.size();
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(inf), hi = Eigen::Vector3d::Constant(-inf);
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
-    if (!tree_->isNodeOccupied(*it)) continue;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
     ++s.occupied_voxels;
     const double half = 0.5 * it.getSize();
     const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
@@ -114,7 +145,7 @@ TerrainStats Terrain::stats() const {
     s.bounds_max = hi;
   }
   s.grip_sites = sites_.size();
-  s.memory_bytes = tree_->memoryUsage() + field_->memoryBytes() + index_.memoryBytes() +
+  s.memory_bytes = tree.memoryUsage() + field_->memoryBytes() + index_.memoryBytes() +
                    sites_.capacity() * sizeof(GripSite);
   s.sites_per_class.assign(classes_.size(), {0, 0});
   double sum = 0.0, sum_p05 = 0.0, sum_usable = 0.0;

@@ -26,6 +26,12 @@ struct OctreeFileInfo {
   double resolution{0.0};  ///< leaf size [m]
 };
 
+/// Checks the bytes of a `.bt` or `.ot` file as \ref parseOctree does, without building the
+/// tree: its header, every node, and that nothing follows the last node. Returns the header;
+/// \p data_offset, if given, receives where the node data starts. InputError naming \p name.
+OctreeFileInfo checkOctree(const std::string& bytes, const std::string& name,
+                           std::size_t* data_offset = nullptr);
+
 /// Reads a `.bt` or `.ot` file (told apart by its first line, not its name). Throws
 /// InputError naming \p path when it is missing, not an OcTree file, truncated or corrupt.
 [[nodiscard]] std::unique_ptr<octomap::OcTree> readOctree(const std::filesystem::path& path,

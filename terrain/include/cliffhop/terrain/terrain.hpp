@@ -7,7 +7,9 @@
 /// (scanned_terrain.hpp), or loaded.
 ///
 /// OctoMap appears here only as a forward declaration; include <octomap/OcTree.h> to use
-/// \ref Terrain::octree.
+/// \ref Terrain::octree. A terrain loaded with its site file builds its octree only when it is
+/// first asked for: planning and simulation work on the height field and the sites, and the
+/// octree of a kilometre of cliff is most of its memory and load time.
 
 #include <array>
 #include <cstddef>
@@ -62,7 +64,8 @@ class Terrain {
   Terrain(const Terrain&) = delete;
   Terrain& operator=(const Terrain&) = delete;
 
-  /// Loads \p path (`.bt` or `.ot`) and its site file if there is one. Without a site file
+  /// Loads \p path (`.bt` or `.ot`) and its site file if there is one. With a site file the
+  /// octree file is checked whole at once (octree_file.hpp's checkOctree) but built on first use. Without a site file
   /// (an octree from elsewhere, such as a scan) the height field and the sites are derived
   /// from the occupied voxels as for a scanned cloud, with \p spines and \p params.
   /// InputError for a missing, truncated or corrupt file.
@@ -74,9 +77,11 @@ class Terrain {
   /// without its sites.
   void save(const std::filesystem::path& path) const;
 
-  [[nodiscard]] const octomap::OcTree& octree() const { return *tree_; }
-  [[nodiscard]] std::shared_ptr<const octomap::OcTree> sharedOctree() const { return tree_; }
-  [[nodiscard]] double resolution() const;
+  /// The octree, built from the loaded file's bytes on the first call (thread-safe).
+  [[nodiscard]] const octomap::OcTree& octree() const { return *sharedOctree(); }
+  [[nodiscard]] std::shared_ptr<const octomap::OcTree> sharedOctree() const;
+  /// Voxel size of the octree [m].
+  [[nodiscard]] double resolution() const { return resolution_; }
   [[nodiscard]] const HeightField& heightField() const { return *field_; }
   [[nodiscard]] const std::vector<RegionClass>& regionClasses() const { return classes_; }
   [[nodiscard]] const std::vector<GripSite>& sites() const { return sites_; }
@@ -98,7 +103,9 @@ class Terrain {
   [[nodiscard]] TerrainStats stats() const;
 
  private:
-  std::shared_ptr<octomap::OcTree> tree_;
+  struct OctreeStore;  // the tree, or the checked bytes it is built from
+  std::shared_ptr<OctreeStore> tree_;
+  double resolution_{0.0};
   std::shared_ptr<const HeightField> field_;
   std::vector<RegionClass> classes_;
   std::vector<GripSite> sites_;
