@@ -215,6 +215,13 @@ std::unique_ptr<octomap::OcTree> readOctree(const std::filesystem::path& path,
   return parseOctree(detail::readWholeFile(path, "octree file"), path.string(), info);
 }
 
+std::string encodeOctree(const octomap::OcTree& tree, bool binary) {
+  std::ostringstream out(std::ios::out | std::ios::binary);
+  const bool ok = binary ? tree.writeBinaryConst(out) : tree.write(out);
+  if (!ok || !out) throw InputError("could not be written by OctoMap");
+  return std::move(out).str();
+}
+
 void writeOctree(const octomap::OcTree& tree, const std::filesystem::path& path) {
   const std::string ext = path.extension().string();
   if (ext != ".bt" && ext != ".ot") {
@@ -222,11 +229,11 @@ void writeOctree(const octomap::OcTree& tree, const std::filesystem::path& path)
         "must end in .bt (binary) or .ot (full) to be an OctoMap file, got '" + ext + "'", "",
         path.string());
   }
+  const std::string bytes = encodeOctree(tree, ext == ".bt");
   writeFileAtomically(
       path,
       [&](std::ostream& out) {
-        const bool ok = ext == ".bt" ? tree.writeBinaryConst(out) : tree.write(out);
-        if (!ok) throw InputError("could not be written by OctoMap", "", path.string());
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
       },
       std::ios::out | std::ios::binary);
 }

@@ -84,6 +84,26 @@ void SiteIndex::radius(const Eigen::Vector3d& p, double r, std::vector<std::uint
   scan(p, r, [&](std::uint32_t e, float) { out.push_back(ids_[e]); });
 }
 
+void SiteIndex::band(double z_lo, double z_hi, std::vector<std::uint32_t>& out) const {
+  out.clear();
+  if (ids_.empty() || !(z_lo <= z_hi)) return;
+  const double a = z_lo - z0_;
+  const double b = z_hi - z0_;
+  const int bz0 = std::max(0, static_cast<int>(std::floor(std::max(a, -1.0) * inv_cell_)));
+  const int bz1 =
+      std::min(nz_ - 1, static_cast<int>(std::floor(std::min(b, nz_ * cell_) * inv_cell_)));
+  if (bz0 > bz1) return;
+  // The rows' buckets are contiguous: one run of entries.
+  const std::uint32_t first = start_[static_cast<std::size_t>(bz0) * static_cast<std::size_t>(nx_)];
+  const std::uint32_t last =
+      start_[static_cast<std::size_t>(bz1 + 1) * static_cast<std::size_t>(nx_)];
+  const auto fa = static_cast<float>(a);
+  const auto fb = static_cast<float>(b);
+  for (std::uint32_t e = first; e < last; ++e) {
+    if (z_[e] >= fa && z_[e] <= fb) out.push_back(ids_[e]);
+  }
+}
+
 std::size_t SiteIndex::countInRadius(const Eigen::Vector3d& p, double r) const {
   std::size_t n = 0;
   scan(p, r, [&](std::uint32_t, float) { ++n; });

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 
+#include "cliffhop/core/atomic_file.hpp"
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/terrain/octree_file.hpp"
@@ -39,7 +40,9 @@ struct Terrain::OctreeStore {
   OctreeStore(std::string b, std::string n) : bytes(std::move(b)), name(std::move(n)) {}
 };
 
-Terrain::Terrain() : Terrain(std::make_shared<octomap::OcTree>(0.1), std::make_shared<HeightField>(), {}, {}, {}) {}
+Terrain::Terrain()
+    : Terrain(std::make_shared<octomap::OcTree>(0.1), std::make_shared<HeightField>(), {}, {}, {}) {
+}
 
 Terrain::Terrain(std::shared_ptr<octomap::OcTree> tree, std::shared_ptr<const HeightField> field,
                  std::vector<RegionClass> classes, std::vector<GripSite> sites, SiteParams params)
@@ -84,6 +87,15 @@ Terrain Terrain::load(const std::filesystem::path& path, const MicrospineParams&
   }
   const OctreeFileInfo info = checkOctree(bytes, path.string());
   SiteFileContents c = readSiteFile(sites_path);
+  if (c.octree_bytes != bytes.size() || c.octree_fingerprint != fileFingerprint(bytes)) {
+    throw InputError("belongs to another octree file than " + path.string() +
+                         " (it was written with one of " + std::to_string(c.octree_bytes) +
+                         " bytes, this one has " + std::to_string(bytes.size()) +
+                         (c.octree_bytes == bytes.size() ? " but other contents" : "") +
+                         "): generate or import the terrain again, or remove the site file to "
+                         "derive the sites from the octree",
+                     "", sites_path.string());
+  }
   if (std::abs(c.resolution - info.resolution) > 1e-9 * c.resolution) {
     throw InputError("belongs to an octree of resolution " + formatNumber(c.resolution) +
                          " m, but " + path.string() + " has " + formatNumber(info.resolution) +
@@ -108,8 +120,12 @@ void Terrain::save(const std::filesystem::path& path) const {
         "must end in .bt (binary) or .ot (full) to be an OctoMap file, got '" + ext + "'", "",
         path.string());
   }
+  // The octree's bytes first: the site file records their size and fingerprint.
+  const std::string octree_bytes = encodeOctree(octree(), ext == ".bt");
   SiteFileContents c;
   c.resolution = resolution();
+  c.octree_bytes = octree_bytes.size();
+  c.octree_fingerprint = fileFingerprint(octree_bytes);
   c.params = params_;
   c.classes = classes_;
   c.height_field = *field_;
@@ -117,7 +133,12 @@ void Terrain::save(const std::filesystem::path& path) const {
   const std::filesystem::path sites_path = siteFilePath(path);
   writeSiteFile(c, sites_path);
   try {
-    writeOctree(octree(), path);
+    writeFileAtomically(
+        path,
+        [&](std::ostream& out) {
+          out.write(octree_bytes.data(), static_cast<std::streamsize>(octree_bytes.size()));
+        },
+        std::ios::out | std::ios::binary);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(sites_path, ec);

@@ -49,6 +49,22 @@ TEST(SiteIndex, RadiusMatchesBruteForce) {
   }
 }
 
+TEST(SiteIndex, BandMatchesBruteForce) {
+  const auto p = wallSites(5000, 3);
+  const SiteIndex idx(p);
+  std::vector<std::uint32_t> got;
+  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{
+           {-5.0, 60.0}, {10.0, 10.5}, {49.9, 80.0}, {-3.0, -1.0}, {20.0, 19.0}, {0.0, 0.0}}) {
+    idx.band(lo, hi, got);
+    std::sort(got.begin(), got.end());
+    std::vector<std::uint32_t> want;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p[i].z() >= lo && p[i].z() <= hi) want.push_back(static_cast<std::uint32_t>(i));
+    }
+    EXPECT_EQ(got, want) << lo << " to " << hi;
+  }
+}
+
 TEST(SiteIndex, NearestMatchesBruteForce) {
   const auto p = wallSites(3000, 3);
   const SiteIndex idx(p);

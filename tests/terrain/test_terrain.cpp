@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "cliffhop/core/error.hpp"
@@ -107,6 +108,58 @@ TEST(Terrain, FailedSaveLeavesNothing) {
   EXPECT_THROW(t.save(scratch("c.png")), cliffhop::InputError);
   EXPECT_FALSE(fs::exists(scratch("c.sites")));
   EXPECT_THROW((void)Terrain::load(scratch("missing.bt")), cliffhop::InputError);
+}
+
+TEST(Terrain, ASiteFileBesideAnotherOctreeIsRefused) {
+  CliffParams other;
+  other.width_m = 4.0;
+  other.height_m = 6.0;
+  other.sites.rating_spines = 24;
+  other.sites.rating_resamples = 200;
+  const fs::path a = scratch("a.bt");
+  const fs::path b = scratch("b.bt");
+  smallCliff().save(a);
+  generateCliff(other).save(b);
+  fs::copy_file(siteFilePath(b), siteFilePath(a), fs::copy_options::overwrite_existing);
+  try {
+    (void)Terrain::load(a);
+    FAIL() << "the other terrain's sites were accepted";
+  } catch (const cliffhop::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("belongs to another octree file"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("a.sites"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Terrain, AnOctreeWithBytesAfterItsTreeIsRefused) {
+  const fs::path p = scratch("junk.bt");
+  fs::remove(siteFilePath(p));
+  smallCliff().save(p);
+  fs::remove(siteFilePath(p));
+  {
+    std::ofstream out(p, std::ios::app | std::ios::binary);
+    out << "junk";
+  }
+  try {
+    (void)Terrain::load(p);
+    FAIL() << "the appended bytes were dropped without a word";
+  } catch (const cliffhop::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("4 bytes follow the end of its octree data"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Terrain, ALoadedTerrainBuildsItsOctreeWhenAskedAndSavesTheSame) {
+  const fs::path p = scratch("lazy.bt");
+  smallCliff().save(p);
+  const Terrain u = Terrain::load(p);
+  EXPECT_EQ(u.resolution(), smallCliff().resolution());
+  EXPECT_EQ(u.octree().size(), smallCliff().octree().size());
+  const fs::path q = scratch("lazy-again.bt");
+  u.save(q);
+  EXPECT_EQ(fs::file_size(q), fs::file_size(p));
+  EXPECT_EQ(fs::file_size(siteFilePath(q)), fs::file_size(siteFilePath(p)));
 }
 
 TEST(Terrain, CorruptSiteFileIsAnError) {

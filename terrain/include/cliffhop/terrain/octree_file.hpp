@@ -41,6 +41,9 @@ OctreeFileInfo checkOctree(const std::string& bytes, const std::string& name,
                                                            const std::string& name,
                                                            OctreeFileInfo* info = nullptr);
 
+/// The bytes of \p tree as a `.bt` (\p binary) or `.ot` file.
+[[nodiscard]] std::string encodeOctree(const octomap::OcTree& tree, bool binary);
+
 /// Writes \p tree atomically as `.bt` or `.ot`, chosen by the extension of \p path (InputError
 /// for another extension or an unwritable place).
 void writeOctree(const octomap::OcTree& tree, const std::filesystem::path& path);

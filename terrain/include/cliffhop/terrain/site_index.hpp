@@ -30,6 +30,10 @@ class SiteIndex {
   /// Appends to \p out the indices of the sites within \p radius of \p p (3-D distance),
   /// after clearing it. Order: bucket by bucket (not by distance).
   void radius(const Eigen::Vector3d& p, double radius, std::vector<std::uint32_t>& out) const;
+  /// Appends to \p out the indices of the sites whose z lies in [\p z_lo, \p z_hi] (frame W,
+  /// within the float precision of the index), after clearing it: whole rows of buckets, so
+  /// the cost is that of the band, not of the terrain.
+  void band(double z_lo, double z_hi, std::vector<std::uint32_t>& out) const;
   /// Number of sites within \p radius of \p p.
   [[nodiscard]] std::size_t countInRadius(const Eigen::Vector3d& p, double radius) const;
   /// Index of the site nearest \p p within \p max_radius, or -1 when there is none.
