@@ -22,6 +22,7 @@
 
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/ompl/climb_setup.hpp"
 #include "cliffhop/planner/start_stance.hpp"
 #include "cliffhop/planner/terrain_sites.hpp"

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/simulation/climb_simulation.hpp"
 
 namespace {

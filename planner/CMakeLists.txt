@@ -7,6 +7,8 @@ cliffhop_add_module(NAME planner
     src/scenario_io.cpp
     src/hop_cost_model.cpp
     src/plan.cpp src/plan_request.cpp
+    src/flat_wall_sites.cpp
+    src/lazy_site_source.cpp
     src/site_source.cpp
     src/stance_checker.cpp src/start_stance.cpp
     src/fixed_gait.cpp src/exact_hop.cpp

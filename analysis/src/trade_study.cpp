@@ -21,6 +21,7 @@
 #include "cliffhop/formation/tether_statics.hpp"
 #include "cliffhop/planner/field_io.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/site_source.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
 #include "cliffhop/planner/start_stance.hpp"

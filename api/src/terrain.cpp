@@ -5,6 +5,7 @@
 
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/core/format.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/terrain_sites.hpp"
 
 namespace cliffhop {

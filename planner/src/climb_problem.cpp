@@ -139,10 +139,24 @@ bool ClimbProblem::slackInFlight(std::span<const std::uint32_t> from,
 
 void ClimbProblem::buildRoute() {
   const double cell = rules_.route_cell;
+  // The band of the wall the search keeps to.
+  double start_lo = std::numeric_limits<double>::infinity(), start_hi = -start_lo;
+  for (std::uint32_t s : start_) {
+    start_lo = std::min(start_lo, sites_.site(s).position.z());
+    start_hi = std::max(start_hi, sites_.site(s).position.z());
+  }
+  const double goal_lo = goal_.place_xz_m ? goal_z_ - goal_.radius_m : goal_z_;
+  const double goal_hi = goal_.place_xz_m ? goal_z_ + goal_.radius_m : goal_z_;
+  const double margin =
+      std::max(rules_.band_margin, robots() * scenario_.tethers.max_length + rules_.reach);
+  band_lo_ = std::min(start_lo, goal_lo) - margin;
+  band_hi_ = std::max(start_hi, goal_hi) + margin;
+  std::vector<std::uint32_t> band;
+  sites_.inBand(band_lo_, band_hi_, band);
   double x_max = -std::numeric_limits<double>::infinity();
   double z_max = x_max;
   x_min_ = z_min_ = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < sites_.size(); ++i) {
+  for (std::uint32_t i : band) {
     const Eigen::Vector3d& p = sites_.site(i).position;
     x_min_ = std::min(x_min_, p.x());
     x_max = std::max(x_max, p.x());
@@ -154,7 +168,7 @@ void ClimbProblem::buildRoute() {
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_);
   std::vector<int> total(cells, 0), usable(cells, 0);
   cell_top_z_.assign(cells, -std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < sites_.size(); ++i) {
+  for (std::uint32_t i : band) {
     const std::size_t c = cellOf(sites_.site(i).position);
     ++total[c];
     if (sites_.site(i).usable) {
@@ -217,8 +231,9 @@ void ClimbProblem::buildRoute() {
       }
     }
   }
-  site_to_go_.resize(sites_.size());
-  for (std::size_t i = 0; i < sites_.size(); ++i) {
+  // Outside the band a site is never a way to the goal.
+  site_to_go_.assign(sites_.size(), kCutOff);
+  for (std::uint32_t i : band) {
     const Eigen::Vector3d& p = sites_.site(i).position;
     const std::size_t c = cellOf(p);
     if (goal_.place_xz_m) {

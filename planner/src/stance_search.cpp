@@ -146,10 +146,16 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
                   double goal_z, double reach) {
   NoRoute nr;
   nr.highest_m = top_z - start_z;
+  // The next usable site above: within a hop's reach first, then anywhere above.
   double next = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    const PlannerSite& s = sites.site(i);
-    if (s.usable && s.position.z() > top_z + 1e-9) next = std::min(next, s.position.z());
+  std::vector<std::uint32_t> above;
+  for (const double to : {top_z + reach, std::numeric_limits<double>::infinity()}) {
+    sites.inBand(top_z + 1e-9, to, above);
+    for (std::uint32_t i : above) {
+      const PlannerSite& s = sites.site(i);
+      if (s.usable) next = std::min(next, s.position.z());
+    }
+    if (std::isfinite(next)) break;
   }
   if (!std::isfinite(next)) {
     nr.blocked_z_m = std::array<double, 2>{top_z, goal_z};
@@ -171,17 +177,26 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
 // site, or a place with none within its radius.
 std::optional<NoRoute> unreachable(const SiteSource& sites, const ClimbGoal& goal, double goal_z,
                                    double start_z) {
-  const double top_site = usableExtent(sites).z_hi;
+  std::vector<std::uint32_t> band;
   if (goal.isPlace()) {
-    for (std::size_t i = 0; i < sites.size(); ++i) {
+    sites.inBand(goal_z - goal.radius_m, goal_z + goal.radius_m, band);
+    for (std::uint32_t i : band) {
       if (sites.site(i).usable && goal.fromPlace(sites.site(i).position) <= 0.0) {
         return std::nullopt;
       }
     }
+    const double top_site = usableExtent(sites).z_hi;
     return NoRoute{std::max(0.0, top_site - start_z),
                    "no usable grip site lies within " + goal.text(), std::nullopt,
                    NoRouteCause::place_without_sites};
   }
+  // A usable site just above the goal settles it without a scan of the whole wall.
+  constexpr double kLookAbove = 10.0;  // [m]
+  sites.inBand(goal_z - 1e-9, goal_z + kLookAbove, band);
+  for (std::uint32_t i : band) {
+    if (sites.site(i).usable) return std::nullopt;
+  }
+  const double top_site = usableExtent(sites).z_hi;
   if (top_site >= goal_z - 1e-9) return std::nullopt;
   return NoRoute{top_site - start_z,
                  "the goal (z = " + formatNumber(goal_z, 4) +

@@ -62,8 +62,7 @@ std::vector<Eigen::Vector3d> shiftsToTry(const Scenario& s, const SiteSource& si
 // surface lies in front of or behind y = 0 by its relief, which the layout knows nothing of.
 std::optional<std::uint32_t> nearestAlongWall(const SiteSource& sites, double x, double z,
                                               double radius, std::vector<std::uint32_t>& near) {
-  constexpr double kDepth = 5.0;  // farthest the rock may lie from y = 0 [m]
-  sites.near(Eigen::Vector3d(x, 0.0, z), std::hypot(radius, kDepth), near);
+  sites.nearAlongWall(x, z, radius, near);
   std::optional<std::uint32_t> best;
   double best_d = radius;
   for (std::uint32_t i : near) {
@@ -173,10 +172,13 @@ StartStance findStartStance(const Scenario& s, const SiteSource& sites, const St
     return true;
   };
   std::string as_placed, why;
-  const std::vector<Eigen::Vector3d> shifts = shiftsToTry(s, sites, o);
+  // Made only when the layout as placed does not stand: along the foot of a tall wall they
+  // look at every site.
+  std::optional<std::vector<Eigen::Vector3d>> shifts;
   for (const bool slack : {true, false}) {
     if (attempt(Eigen::Vector3d::Zero(), slack, slack ? why : as_placed)) return out;
-    for (const Eigen::Vector3d& d : shifts) {
+    if (!shifts) shifts = shiftsToTry(s, sites, o);
+    for (const Eigen::Vector3d& d : *shifts) {
       if (attempt(d, slack, why)) return out;
     }
     if (slack) {

@@ -10,6 +10,7 @@
 #include "cliffhop/core/error.hpp"
 #include "cliffhop/hop/burn_coast.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 
 namespace cliffhop::analysis {
 namespace {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/formation/tether_params.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 
 namespace cliffhop::planner {
 namespace {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cliffhop/hop/burn_coast.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "gait_scenario.hpp"
 
 namespace cliffhop::planner {

@@ -15,6 +15,7 @@
 #include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/planner/climb_problem.hpp"
 #include "cliffhop/planner/fixed_gait.hpp"
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/ompl/climb_objectives.hpp"
 #include "cliffhop/planner/ompl/climb_setup.hpp"
 #include "cliffhop/planner/ompl/climb_validity.hpp"

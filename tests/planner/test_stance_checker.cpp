@@ -1,3 +1,4 @@
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/stance_checker.hpp"
 
 #include <gmock/gmock.h>

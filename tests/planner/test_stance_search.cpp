@@ -1,3 +1,4 @@
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/stance_search.hpp"
 
 #include <algorithm>
@@ -128,6 +129,26 @@ TEST(StanceSearch, ClimbsAFlatWallCheaperThanTheFixedGait) {
   EXPECT_LT(searched, fixed);
   EXPECT_GE(plan.plan.totals.height_climbed, 5.0);
   EXPECT_GE(plan.plan.totals.worst_contingency_margin, 1.0);
+}
+
+// A climb of 3 m keeps to its band of the wall: on a wall 300 m tall it searches the same
+// stances as on one of 12 m, and makes only the sites of the band.
+TEST(StanceSearch, AShortClimbUpATallWallSearchesOnlyItsBand) {
+  const Wall w;
+  const FlatWallSites tall(-0.5, 2.0, -0.2, 300.0, 0.05,
+                           formation::GripCapacity::isotropic(45.0, 0.1));
+  std::string why;
+  const std::vector<std::uint32_t> start = layoutStance(w.scenario, tall, 0.05, why);
+  ASSERT_EQ(start, w.start) << why;  // the grids share their lower rows, index for index
+  const SearchResult a = searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, {});
+  const SearchResult b = searchStances(w.scenario, tall, marsTable(), start, 3.0, {});
+  ASSERT_TRUE(a.solved()) << a.reason;
+  ASSERT_TRUE(b.solved()) << b.reason;
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t k = 0; k < a.path.size(); ++k) EXPECT_EQ(a.path[k].stance, b.path[k].stance);
+  // The band: 3 m of climb and the margin above it (20 m), of a wall of 300 m.
+  EXPECT_LT(tall.sitesMade(), tall.size() / 8);
+  EXPECT_GT(tall.sitesMade(), 0U);
 }
 
 // The table with sideways and downward hops as well (the default's extent, coarser in mass).

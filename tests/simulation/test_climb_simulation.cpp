@@ -1,3 +1,4 @@
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/simulation/climb_simulation.hpp"
 
 #include <algorithm>

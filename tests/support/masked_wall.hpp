@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "cliffhop/planner/flat_wall_sites.hpp"
 #include "cliffhop/planner/site_source.hpp"
 
 namespace cliffhop::test {

@@ -1,6 +1,7 @@
 #include "cliffhop/planner/ompl/stance_state_space.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -28,8 +29,12 @@ StanceStateSpace::StanceStateSpace(std::shared_ptr<const ClimbProblem> problem)
   type_ = ob::STATE_SPACE_TYPE_COUNT + 1;  // a space of our own
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
+  // Over the band of the wall the search keeps to.
   const SiteSource& sites = problem_->sites();
-  for (std::size_t i = 0; i < sites.size(); ++i) {
+  const std::array<double, 2> band = problem_->bandZ();
+  std::vector<std::uint32_t> in_band;
+  sites.inBand(band[0], band[1], in_band);
+  for (std::uint32_t i : in_band) {
     lo = lo.cwiseMin(sites.site(i).position);
     hi = hi.cwiseMax(sites.site(i).position);
   }
@@ -144,7 +149,10 @@ StanceSampler::StanceSampler(const StanceStateSpace* space)
   }
   x_min_ = z_min_ = std::numeric_limits<double>::infinity();
   x_max_ = z_max_ = -x_min_;
-  for (std::size_t i = 0; i < sites.size(); ++i) {
+  const std::array<double, 2> band = p.bandZ();
+  std::vector<std::uint32_t> in_band;
+  sites.inBand(band[0], band[1], in_band);
+  for (std::uint32_t i : in_band) {
     const Eigen::Vector3d& q = sites.site(i).position;
     x_min_ = std::min(x_min_, q.x());
     x_max_ = std::max(x_max_, q.x());

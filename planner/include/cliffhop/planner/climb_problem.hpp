@@ -61,6 +61,13 @@ struct ClimbRules {
   /// once the search allows them (ClimbProblem::allowBowedArcs). 0: the chord only.
   double arc_bulge{0.3};
   double route_cell{1.0};  ///< cell size of the coarse route [m]
+  /// The search keeps to the sites of a band of the wall: from this far below the lower of
+  /// the start and the goal to this far above the higher [m]. At least the formation's
+  /// greatest span (robots x tethers.max_length) plus a hop's reach is used, so no stance
+  /// that reaches the goal is left out; more lets a route go round below the start or above
+  /// the goal. The coarse route and the sites' distances to go cover the band alone, so a
+  /// climb of 20 m up a kilometre of cliff costs what it costs on 300 m.
+  double band_margin{20.0};
   /// Offer no landing site from which the robot could not hop on (one hop of look-ahead).
   bool look_ahead{true};
   /// Every tether must be able to stay slack while robots fly (the hop optimiser knows no
@@ -203,6 +210,9 @@ class ClimbProblem {
   /// joins to those of \p stance's sites: as high as the coarse route lets the formation go.
   [[nodiscard]] double reachableTopZ(std::span<const std::uint32_t> stance) const;
 
+  /// The band of the wall the search keeps to, frame W [m] (ClimbRules::band_margin).
+  [[nodiscard]] std::array<double, 2> bandZ() const { return {band_lo_, band_hi_}; }
+
   /// The coarse route's distance to go at each cell centre, row-major by z then x [m], and
   /// its grid, for reports.
   [[nodiscard]] const std::vector<double>& routeField() const { return route_; }
@@ -241,6 +251,7 @@ class ClimbProblem {
   std::vector<int> hub_robots_;
   std::vector<std::array<int, 2>> robot_pairs_;
   // Coarse route.
+  double band_lo_{0.0}, band_hi_{0.0};
   double x_min_{0.0}, z_min_{0.0};
   int nx_{0}, nz_{0};
   std::vector<double> route_;

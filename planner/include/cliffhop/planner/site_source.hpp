@@ -3,8 +3,9 @@
 /// What the planner needs of a terrain: grip sites (where, facing which way, holding what, and
 /// how likely a grip there holds), the sites near a point, and the clearance of a hop's arc.
 /// A terrain from the terrain module provides it (terrain_sites.hpp); so does the flat
-/// vertical wall used when no terrain is given.
+/// vertical wall used when no terrain is given (flat_wall_sites.hpp).
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -42,9 +43,24 @@ class SiteSource {
   /// Indices of the sites within \p radius [m] of \p p, in any order.
   virtual void near(const Eigen::Vector3d& p, double radius,
                     std::vector<std::uint32_t>& out) const = 0;
-  /// The nearest usable site to \p p within \p radius [m], if any.
-  [[nodiscard]] std::optional<std::uint32_t> nearestUsable(const Eigen::Vector3d& p,
-                                                           double radius) const;
+  /// Indices of the sites whose z lies in [\p z_lo, \p z_hi] [m], in any order, after
+  /// clearing \p out: what a search confined to a band of a tall wall scans instead of every
+  /// site. The default tests every site.
+  virtual void inBand(double z_lo, double z_hi, std::vector<std::uint32_t>& out) const;
+  /// The nearest usable site to \p p within \p radius [m], if any (the lowest index of
+  /// those equally near).
+  [[nodiscard]] virtual std::optional<std::uint32_t> nearestUsable(const Eigen::Vector3d& p,
+                                                                   double radius) const;
+  /// Farthest a site may lie in front of or behind the plane y = 0 for \ref nearAlongWall [m]:
+  /// a rough wall's surface lies off it by its relief.
+  static constexpr double kWallDepth = 5.0;
+  /// Indices of sites whose (x, z) lie within \p radius [m] of (\p x, \p z) along the wall, at
+  /// most kWallDepth off the plane y = 0 (and maybe a few more, which the caller filters), after
+  /// clearing \p out.
+  virtual void nearAlongWall(double x, double z, double radius,
+                             std::vector<std::uint32_t>& out) const {
+    near(Eigen::Vector3d(x, 0.0, z), std::hypot(radius, kWallDepth), out);
+  }
   /// Terrain clearance for hop arcs; empty: the flat wall y = 0 of the hop optimiser.
   [[nodiscard]] virtual std::optional<SignedDistance> clearance() const = 0;
   /// Centre of a robot of radius \p radius [m] gripping site \p i [m]: out along the site's
@@ -53,27 +69,6 @@ class SiteSource {
   [[nodiscard]] Eigen::Vector3d robotCentre(std::size_t i, double radius) const {
     return site(i).position + (radius + site(i).standoff) * site(i).normal;
   }
-};
-
-/// A flat vertical wall (the plane y = 0) with sites on a square grid, all of one grip: the
-/// paper's idealised cliff, and the terrain when none is given.
-class FlatWallSites final : public SiteSource {
- public:
-  /// Sites at x in [x_min, x_max], z in [z_min, z_max] every \p spacing [m], each holding
-  /// \p grip, gripped with probability \p p_grip.
-  FlatWallSites(double x_min, double x_max, double z_min, double z_max, double spacing,
-                const formation::GripCapacity& grip, double p_grip = 1.0);
-
-  [[nodiscard]] std::size_t size() const override { return sites_.size(); }
-  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
-  void near(const Eigen::Vector3d& p, double radius,
-            std::vector<std::uint32_t>& out) const override;
-  [[nodiscard]] std::optional<SignedDistance> clearance() const override { return std::nullopt; }
-
- private:
-  double x0_, z0_, spacing_;
-  int nx_{0}, nz_{0};
-  std::vector<PlannerSite> sites_;
 };
 
 /// The extent of the usable sites along the wall, frame W [m]; infinite bounds when none.
@@ -85,12 +80,5 @@ struct SiteExtent {
 
 /// The extent of \p sites' usable sites.
 [[nodiscard]] SiteExtent usableExtent(const SiteSource& sites);
-
-/// The flat wall of a climb of \p scenario's formation: sites every \p spacing [m] from 1 m
-/// either side of the formation and 0.5 m below its lowest robot up to \p z_top [m], each
-/// holding \p spines engaged spines of the scenario's microspines (isotropic shear, the skin's
-/// pull-off fraction). The one place the paper's idealised wall is built.
-[[nodiscard]] FlatWallSites flatWallFor(const Scenario& scenario, double spines, double z_top,
-                                        double spacing);
 
 }  // namespace cliffhop::planner

@@ -4,8 +4,9 @@
 /// its rated grip sites, its site index and its height-field clearance.
 
 #include <memory>
+#include <vector>
 
-#include "cliffhop/planner/site_source.hpp"
+#include "cliffhop/planner/lazy_site_source.hpp"
 #include "cliffhop/terrain/terrain.hpp"
 
 namespace cliffhop::planner {
@@ -25,22 +26,29 @@ namespace cliffhop::planner {
 /// where the sphere rests and the hop arcs that leave it start clear. A site it would sit off by
 /// more than half its radius (a crack, a hollow narrower than the sphere) is unusable: the
 /// spines do not reach its rock (on the default cliff 4.8 % of the usable sites).
-class TerrainSites final : public SiteSource {
+///
+/// Sites are made planner sites when they are first looked at (lazy_site_source.hpp), so a
+/// climb of 20 m up a kilometre of cliff pays for the sites it looks at, not for the 1.4
+/// million it never reaches.
+class TerrainSites final : public LazySiteSource {
  public:
   TerrainSites(std::shared_ptr<const terrain::Terrain> terrain, double robot_mass,
                double robot_radius, double gravity);
 
-  [[nodiscard]] std::size_t size() const override { return sites_.size(); }
-  [[nodiscard]] const PlannerSite& site(std::size_t i) const override { return sites_[i]; }
   void near(const Eigen::Vector3d& p, double radius,
             std::vector<std::uint32_t>& out) const override;
+  void inBand(double z_lo, double z_hi, std::vector<std::uint32_t>& out) const override;
   [[nodiscard]] std::optional<SignedDistance> clearance() const override;
 
   [[nodiscard]] const terrain::Terrain& terrain() const { return *terrain_; }
 
  private:
+  [[nodiscard]] PlannerSite make(std::size_t i) const override;
+
   std::shared_ptr<const terrain::Terrain> terrain_;
-  std::vector<PlannerSite> sites_;
+  double weight_{0.0};  // of the robot [N]
+  double radius_{0.0};  // of the robot [m]
+  SignedDistance distance_;
 };
 
 }  // namespace cliffhop::planner
