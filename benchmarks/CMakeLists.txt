@@ -36,6 +36,12 @@ add_executable(climb_cliff climb_cliff.cpp)
 target_link_libraries(climb_cliff PRIVATE cliffhop::cliffhop nlohmann_json::nlohmann_json
   cliffhop::build_flags)
 
+# Cliffs at the scale of real ones (100 m x 1000 m): load time and memory, and a climb's plan
+# time against the default cliff's; one run of about a minute (benchmarks/run runs it once).
+add_executable(big_cliff big_cliff.cpp)
+target_link_libraries(big_cliff PRIVATE cliffhop::cliffhop nlohmann_json::nlohmann_json
+  cliffhop::build_flags)
+
 # How general the planner is: a grid of climbs (bodies, formations, cliffs, scans, an
 # overhang) planned by the entry point and simulated, one table (benchmarks/suite runs it;
 # docs/planner.md, "How general the planner is"). The walls from point clouds are imported by
