@@ -1,6 +1,7 @@
 #include "cliffhop/planner/site_source.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -45,6 +46,22 @@ SiteExtent usableExtent(const SiteSource& sites) {
     e.z_hi = std::max(e.z_hi, site.position.z());
   }
   return e;
+}
+
+std::optional<std::array<double, 2>> bareBandAbove(const SiteSource& sites, double from_z,
+                                                   double goal_z, double reach) {
+  std::vector<std::uint32_t> band;
+  sites.inBand(from_z, goal_z + reach, band);
+  std::vector<double> z;
+  for (std::uint32_t i : band) {
+    if (sites.site(i).usable) z.push_back(sites.site(i).position.z());
+  }
+  std::sort(z.begin(), z.end());
+  for (std::size_t k = 1; k < z.size(); ++k) {
+    if (z[k - 1] >= goal_z) break;
+    if (z[k] - z[k - 1] > reach) return std::array<double, 2>{z[k - 1], z[k]};
+  }
+  return std::nullopt;
 }
 
 }  // namespace cliffhop::planner

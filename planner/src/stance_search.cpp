@@ -167,6 +167,17 @@ NoRoute noRouteOf(const SiteSource& sites, const SearchResult& found, double top
     nr.reason = "bare rock: no usable grip site from z = " + formatNumber(top_z, 4) + " to " +
                 formatNumber(next, 4) + " m, beyond a hop's reach (" + formatNumber(reach, 3) +
                 " m)";
+  } else if (const auto band = bareBandAbove(sites, next, goal_z, reach)) {
+    // Usable rock within reach, but a band across the whole wall above it that no hop crosses:
+    // whatever stops the formation below it, the band stops every route.
+    nr.blocked_z_m = band;
+    nr.cause = NoRouteCause::bare_rock;
+    nr.reason =
+        "bare rock across the wall: no usable grip site from z = " + formatNumber((*band)[0], 4) +
+        " to " + formatNumber((*band)[1], 4) + " m, beyond a hop's reach (" +
+        formatNumber(reach, 3) +
+        " m); below it the formation gets no higher than z = " + formatNumber(top_z, 4) +
+        " m: " + refusedMost(found);
   } else {
     nr.reason = refusedMost(found);
   }

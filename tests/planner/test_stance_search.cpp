@@ -208,6 +208,32 @@ TEST(StanceSearch, ABandOfBareRockAcrossTheWallIsNoRouteWithItsBand) {
   EXPECT_THAT(r.reason, HasSubstr("no way up: the formation climbs to"));
 }
 
+TEST(StanceSearch, TheBandThatStopsEveryRouteIsTheFirstGapAcrossTheWallDeeperThanAHop) {
+  // Usable rock to 4.5 m, one row at 5.5 m, then nothing to 9 m: the gaps are 1 m and 3.5 m,
+  // and the first deeper than a hop of 1.8 m is from the row to 9 m, however high the
+  // formation got below it.
+  const test::MaskedWall wall(-1.0, 4.0, -0.2, 12.0, 0.1,
+                              {{-2.0, 5.0, 4.5, 5.45}, {-2.0, 5.0, 5.55, 9.0}});
+  const auto band = bareBandAbove(wall, 0.0, 10.0, 1.8);
+  ASSERT_TRUE(band.has_value());
+  EXPECT_NEAR((*band)[0], 5.5, 1e-6);
+  EXPECT_NEAR((*band)[1], 9.0, 0.11);
+  // A hop of 4 m crosses it; the goal below it is not blocked by it.
+  EXPECT_FALSE(bareBandAbove(wall, 0.0, 10.0, 4.0).has_value());
+  EXPECT_FALSE(bareBandAbove(wall, 0.0, 5.0, 1.8).has_value());
+  // A patch of usable rock inside the band, on one side only, splits it into gaps of 1.5 m
+  // and 2 m: the band that stops every route starts at the patch.
+  const test::MaskedWall patched(-1.0, 4.0, -0.2, 12.0, 0.1,
+                                 {{-2.0, 5.0, 4.5, 5.45},
+                                  {-2.0, 5.0, 5.55, 6.95},
+                                  {0.0, 5.0, 6.95, 7.05},
+                                  {-2.0, 5.0, 7.05, 9.0}});
+  const auto split = bareBandAbove(patched, 0.0, 10.0, 1.8);
+  ASSERT_TRUE(split.has_value());
+  EXPECT_NEAR((*split)[0], 7.0, 1e-6);
+  EXPECT_NEAR((*split)[1], 9.0, 0.11);
+}
+
 TEST(StanceSearch, AStartInAPocketOfTheRockIsLeftForAnotherPlaceAlongTheFoot) {
   // The best place along the foot (lowest, nearest the layout) is a pocket: bare rock above it
   // beyond a hop's reach and bare rock beside it wider than a hop, the rest of the wall open

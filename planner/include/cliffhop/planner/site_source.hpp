@@ -5,6 +5,7 @@
 /// A terrain from the terrain module provides it (terrain_sites.hpp); so does the flat
 /// vertical wall used when no terrain is given (flat_wall_sites.hpp).
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -80,5 +81,13 @@ struct SiteExtent {
 
 /// The extent of \p sites' usable sites.
 [[nodiscard]] SiteExtent usableExtent(const SiteSource& sites);
+
+/// The lowest band of the wall above \p from_z and below \p goal_z [m] (frame W) without a
+/// usable site anywhere across it, deeper than a hop's \p reach [m]: [the last usable site's z
+/// below it, the first above it]. No hop crosses it, so it stops every route up. Empty when the
+/// usable sites from \p from_z to the goal leave no such gap.
+[[nodiscard]] std::optional<std::array<double, 2>> bareBandAbove(const SiteSource& sites,
+                                                                 double from_z, double goal_z,
+                                                                 double reach);
 
 }  // namespace cliffhop::planner
