@@ -163,6 +163,11 @@ void ClimbProblem::buildRoute() {
     z_min_ = std::min(z_min_, p.z());
     z_max = std::max(z_max, p.z());
   }
+  // Rows of cells on a lattice fixed by the site source (its first site), not by the band:
+  // the searches of one climb, each from where the last was planned round a hop, see the same
+  // cells (a band cut off below the start would shift them).
+  const double z_ref = sites_.site(0).position.z();
+  z_min_ = z_ref + std::floor((z_min_ - z_ref) / cell + 1e-9) * cell;
   nx_ = static_cast<int>(std::floor((x_max - x_min_) / cell)) + 1;
   nz_ = static_cast<int>(std::floor((z_max - z_min_) / cell)) + 1;
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_);
@@ -345,6 +350,19 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance, boo
 
 int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
   if (!clearance_) return 0;  // the flat wall: the hop optimiser keeps off it
+  const bool bows = bowed_arcs_ && rules_.arc_bulge > 0.0;
+  if (!rules_.arc_cache) return screenArc(from, to, bows);
+  constexpr std::int8_t kBowsUntried = -2;
+  auto [it, fresh] = rules_.arc_cache->level.try_emplace(hopKey(from, to), kBowsUntried);
+  if (fresh || (bows && it->second == kBowsUntried)) {
+    const int level = screenArc(from, to, bows);
+    it->second = static_cast<std::int8_t>(level < 0 && !bows ? kBowsUntried : level);
+  }
+  if (it->second == kBowsUntried) return -1;
+  return bows || it->second == 0 ? it->second : -1;
+}
+
+int ClimbProblem::screenArc(std::uint32_t from, std::uint32_t to, bool bowed) const {
   const double r = scenario_.robot.radius();
   const Eigen::Vector3d a = sites_.robotCentre(from, r), b = sites_.robotCentre(to, r);
   const double need = r - rules_.arc_allowance;
@@ -357,7 +375,7 @@ int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
   // screen, not the flight. (The coast's own shape, a throw topping out at the target, refuses
   // most hops up rough rock that the exact hop then makes by shaping its burn; the exact hop's
   // clearance constraints decide.)
-  const double bulge = bowed_arcs_ ? rules_.arc_bulge : 0.0;
+  const double bulge = bowed ? rules_.arc_bulge : 0.0;
   const double bows[] = {0.0, 0.5 * bulge, bulge};
   for (int level = 0; level < 3; ++level) {
     const double bow = bows[level];

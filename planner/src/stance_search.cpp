@@ -226,17 +226,25 @@ struct Checkpoint {
   double clock{0.0};
 };
 
+// Why a hop of a path failed: its robot (0-based), in words, and whether it was solved but its
+// flown path takes a tether taut.
+struct HopFailure {
+  int robot{0};
+  std::string why;
+  bool flown_taut{false};
+};
+
 // Solve the hops of path[1..] exactly onto \p plan, the robots at \p mass [kg] and the clock at
-// \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), its
-// robot in \p failed_robot and why in \p why; \p before, when given, gets the checkpoint
+// \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), and
+// its robot and why in \p failed; \p before, when given, gets the checkpoint
 // before every step (index k - 1 for step k). \p progress hears of the hops solved. A step
 // whose robots, flying their exact hops, take a tether of theirs beyond \p flown_reach [m] fails
 // too (negative: not checked).
 std::size_t solvePath(const Scenario& s, const SiteSource& sites,
                       const std::vector<SearchStep>& path, Plan& plan, std::vector<double>& mass,
-                      double& clock, int& failed_robot, std::string& why,
-                      std::vector<Checkpoint>* before = nullptr, const ProgressFn& progress = {},
-                      double flown_reach = -1.0) {
+                      double& clock, HopFailure& failed, std::vector<Checkpoint>* before = nullptr,
+                      const ProgressFn& progress = {}, double flown_reach = -1.0) {
+  std::string& why = failed.why;
   std::size_t total = 0;
   for (std::size_t k = 1; k < path.size(); ++k) total += path[k].robots.size();
   std::size_t solved = 0;
@@ -260,7 +268,7 @@ std::size_t solvePath(const Scenario& s, const SiteSource& sites,
           solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why,
                         nullptr, flown_reach >= 0.0 ? &flown[j] : nullptr);
       if (!hop) {
-        failed_robot = robot;
+        failed.robot = robot;
         return k;
       }
       hop->contingency_margin = step.contingency_margin;
@@ -275,7 +283,8 @@ std::size_t solvePath(const Scenario& s, const SiteSource& sites,
       }
       if (const auto taut = tautAlongFlights(s.tethers, std::move(centres), step.robots, flown,
                                              kFlownPathInterval, flown_reach)) {
-        failed_robot = taut->robot;
+        failed.robot = taut->robot;
+        failed.flown_taut = true;
         const Eigen::Vector3d& p =
             sites.site(step.stance[static_cast<std::size_t>(taut->robot)]).position;
         why = "robot " + std::to_string(taut->robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) +
@@ -322,13 +331,12 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
   startPlan(s, sites, search.path.front().stance, plan);
   std::vector<double> mass(search.path.front().stance.size(), s.robot.mass);
   double clock = 0.0;
-  int robot = 0;
-  std::string why;
-  const std::size_t failed = solvePath(s, sites, search.path, plan, mass, clock, robot, why);
+  HopFailure why;
+  const std::size_t failed = solvePath(s, sites, search.path, plan, mass, clock, why);
   plan.computeTotals();
   if (failed > 0) {
     out.status = PlanStatus::unsolved_hops;
-    out.reason = "step " + std::to_string(failed) + " of the search's path: " + why;
+    out.reason = "step " + std::to_string(failed) + " of the search's path: " + why.why;
     return out;
   }
   out.status = search.status;
@@ -367,6 +375,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     return goal.isPlace() ? goal : ClimbGoal::ofHeight(goal_z - lowest(from));
   };
   SearchOptions o = options;
+  if (!o.rules.arc_cache) o.rules.arc_cache = std::make_shared<ArcScreenCache>();
   std::vector<std::uint32_t> from = start;
   std::vector<double> mass(start.size(), s.robot.mass);
   double clock = 0.0;
@@ -385,11 +394,10 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     const SearchResult found =
         searchStances(s, sites, costs, from, goalFrom(from), o, {}, searching);
     top_z = std::max(top_z, found.top_z);
-    int robot = 0;
-    std::string why;
+    HopFailure why;
     std::vector<Checkpoint> before;
     const std::size_t failed =
-        solvePath(s, sites, found.path, plan, mass, clock, robot, why, &before, progress,
+        solvePath(s, sites, found.path, plan, mass, clock, why, &before, progress,
                   o.rules.flight_slack >= 0.0 && o.rules.flown_slack >= 0.0
                       ? s.tethers.rest_length + o.rules.flight_slack + o.rules.flown_slack
                       : -1.0);
@@ -426,14 +434,25 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     }
     if (repairs >= max_repairs) {
       out.status = PlanStatus::unsolved_hops;
-      out.reason = std::to_string(repairs) + " hops could not be solved exactly; the last: " + why;
+      out.reason =
+          std::to_string(repairs) + " hops could not be solved exactly; the last: " + why.why;
       break;
     }
     // Ban the hop and go on from a few steps before it (the stance just before may have no
     // other way on), dropping the hops planned since.
-    const auto r = static_cast<std::size_t>(robot);
-    o.rules.banned_hops.push_back(
-        hopKey(found.path[failed - 1].stance[r], found.path[failed].stance[r]));
+    const auto r = static_cast<std::size_t>(why.robot);
+    const std::uint32_t hop_from = found.path[failed - 1].stance[r];
+    const std::uint32_t hop_to = found.path[failed].stance[r];
+    o.rules.banned_hops.push_back(hopKey(hop_from, hop_to));
+    if (why.flown_taut && o.rules.flown_ban_radius > 0.0) {
+      // A landing beside it, flown the same way, takes the same tether taut: ban those too,
+      // rather than find them one search at a time.
+      std::vector<std::uint32_t> beside;
+      sites.near(sites.site(hop_to).position, o.rules.flown_ban_radius, beside);
+      for (std::uint32_t t : beside) {
+        if (t != hop_to) o.rules.banned_hops.push_back(hopKey(hop_from, t));
+      }
+    }
     const std::size_t back = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
     plan.hops.resize(before[back].hops);
     mass = before[back].mass;

@@ -313,8 +313,9 @@ TEST(StanceSearch, APlaceIsReachedByTraversingAndDescending) {
   const auto start = layoutStance(s, wall, 0.06, why, Eigen::Vector3d(4.0, 0.0, 6.0));
   ASSERT_FALSE(start.empty()) << why;
   const ClimbGoal goal = ClimbGoal::ofPlace(0.5, 1.0, 2.0);
+  // Hops whose flown paths take a tether taut are planned round, as for any climb.
   const PlanResult r =
-      planClimb(s, wall, traverseTable(), start, goal, SearchOptions{}, "propellant", 0);
+      planClimb(s, wall, traverseTable(), start, goal, SearchOptions{}, "propellant");
   ASSERT_TRUE(r.solved()) << r.reason;
   for (const Eigen::Vector3d& c : endsOf(r.plan)) {
     // The sites are within the radius; the robot centres stand off them by its radius in y.

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -43,6 +44,13 @@ struct SearchObjective {
   [[nodiscard]] double of(const HopCost& cost, double p_grip) const;
   /// Name: "propellant", "time", "risk" or "weighted".
   [[nodiscard]] std::string name() const;
+};
+
+/// Arcs already screened (ClimbProblem::arcBow), by hopKey: 0 the chord clears, 1 or 2 an arc
+/// bowed by half or all of arc_bulge, -1 none does, -2 the chord does not and the bows are not
+/// yet tried. Not thread-safe: one climb's searches use it one after another.
+struct ArcScreenCache {
+  std::unordered_map<std::uint64_t, std::int8_t> level;
 };
 
 /// The rules of the climb's moves.
@@ -86,10 +94,19 @@ struct ClimbRules {
   /// few newtons (400 N/m tethers: 15 N at a landing 4 cm past), which the stance checked at
   /// the site never sees. Negative, or flight_slack negative: the flown paths are not checked.
   double flown_slack{0.0};
+  /// A hop refused for its flown path (flown_slack) takes with it the landings within this of
+  /// its site from the same site [m]: flown the same way, they take the same tether taut, and
+  /// found one exact solve and one search at a time they cost a repair each. 0: the hop alone.
+  double flown_ban_radius{0.35};
   /// Hops the search must not take, (from site << 32) | to site, sorted: hops whose exact
   /// solve failed, for the search that plans round them.
   std::vector<std::uint64_t> banned_hops{};
   StanceOptions stance{};
+  /// Which arcs between sites clear the rock, kept across the problems that share it: the
+  /// searches of one climb, each from where the last was planned round a hop, screen the same
+  /// arcs. Valid for one site source, robot radius, arc_allowance and arc_bulge; empty: each
+  /// problem screens its own.
+  std::shared_ptr<ArcScreenCache> arc_cache{};
 };
 
 /// The key of hop \p from -> \p to in ClimbRules::banned_hops.
@@ -224,6 +241,8 @@ class ClimbProblem {
   // 0 when the chord clears, 1 or 2 when only an arc bowed by half or all of arc_bulge does,
   // -1 when none does.
   [[nodiscard]] int arcBow(std::uint32_t from, std::uint32_t to) const;
+  // The screen itself: the chord alone (bowed false), or the chord then the bowed arcs.
+  [[nodiscard]] int screenArc(std::uint32_t from, std::uint32_t to, bool bowed) const;
   [[nodiscard]] bool banned(std::uint32_t from, std::uint32_t to) const;
   // The best landing sites from one site, ignoring the other robots, with clear arcs.
   struct FromSite {
