@@ -18,6 +18,36 @@ constexpr double kCutOff = 1e6;  // distance to go of a site the route cannot re
 
 }  // namespace
 
+std::pair<std::int8_t*, bool> ArcScreenCache::findOrInsert(std::uint64_t key, std::int8_t fresh) {
+  if (2 * (used_ + 1) > keys_.size()) grow();
+  const std::size_t mask = keys_.size() - 1;
+  for (std::size_t i = (key * 0x9E3779B97F4A7C15ULL) >> 20U;; ++i) {
+    i &= mask;
+    if (keys_[i] == key) return {&levels_[i], false};
+    if (keys_[i] == 0) {
+      keys_[i] = key;
+      levels_[i] = fresh;
+      ++used_;
+      return {&levels_[i], true};
+    }
+  }
+}
+
+void ArcScreenCache::grow() {
+  std::vector<std::uint64_t> keys(std::max<std::size_t>(1024, 2 * keys_.size()), 0);
+  std::vector<std::int8_t> levels(keys.size(), 0);
+  const std::size_t mask = keys.size() - 1;
+  for (std::size_t j = 0; j < keys_.size(); ++j) {
+    if (keys_[j] == 0) continue;
+    std::size_t i = (keys_[j] * 0x9E3779B97F4A7C15ULL) >> 20U;
+    while (keys[i & mask] != 0) ++i;
+    keys[i & mask] = keys_[j];
+    levels[i & mask] = levels_[j];
+  }
+  keys_ = std::move(keys);
+  levels_ = std::move(levels);
+}
+
 double SearchObjective::of(const HopCost& c, double p_grip) const {
   const double risk_term = p_grip > 0.0 ? -std::log(std::min(p_grip, 1.0)) : 1e9;
   return propellant * c.propellant + time * c.flight_time + risk * risk_term;
@@ -351,15 +381,15 @@ std::vector<int> ClimbProblem::movers(std::span<const std::uint32_t> stance, boo
 int ClimbProblem::arcBow(std::uint32_t from, std::uint32_t to) const {
   if (!clearance_) return 0;  // the flat wall: the hop optimiser keeps off it
   const bool bows = bowed_arcs_ && rules_.arc_bulge > 0.0;
-  if (!rules_.arc_cache) return screenArc(from, to, bows);
+  if (!rules_.arc_cache || from == to) return screenArc(from, to, bows);
   constexpr std::int8_t kBowsUntried = -2;
-  auto [it, fresh] = rules_.arc_cache->level.try_emplace(hopKey(from, to), kBowsUntried);
-  if (fresh || (bows && it->second == kBowsUntried)) {
-    const int level = screenArc(from, to, bows);
-    it->second = static_cast<std::int8_t>(level < 0 && !bows ? kBowsUntried : level);
+  auto [level, fresh] = rules_.arc_cache->findOrInsert(hopKey(from, to), kBowsUntried);
+  if (fresh || (bows && *level == kBowsUntried)) {
+    const int screened = screenArc(from, to, bows);
+    *level = static_cast<std::int8_t>(screened < 0 && !bows ? kBowsUntried : screened);
   }
-  if (it->second == kBowsUntried) return -1;
-  return bows || it->second == 0 ? it->second : -1;
+  if (*level == kBowsUntried) return -1;
+  return bows || *level == 0 ? *level : -1;
 }
 
 int ClimbProblem::screenArc(std::uint32_t from, std::uint32_t to, bool bowed) const {

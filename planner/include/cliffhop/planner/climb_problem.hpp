@@ -48,9 +48,21 @@ struct SearchObjective {
 
 /// Arcs already screened (ClimbProblem::arcBow), by hopKey: 0 the chord clears, 1 or 2 an arc
 /// bowed by half or all of arc_bulge, -1 none does, -2 the chord does not and the bows are not
-/// yet tried. Not thread-safe: one climb's searches use it one after another.
-struct ArcScreenCache {
-  std::unordered_map<std::uint64_t, std::int8_t> level;
+/// yet tried. An open-addressed table of 9 bytes a slot, at most half full: a 254 m climb
+/// screens a few hundred thousand arcs, which a node-based map holds in four times the memory.
+/// Not thread-safe: one climb's searches use it one after another.
+class ArcScreenCache {
+ public:
+  /// The level stored for \p key (a hopKey of two different sites), inserting \p fresh when
+  /// there is none; the second member says whether it was inserted.
+  std::pair<std::int8_t*, bool> findOrInsert(std::uint64_t key, std::int8_t fresh);
+  [[nodiscard]] std::size_t size() const { return used_; }
+
+ private:
+  void grow();
+  std::vector<std::uint64_t> keys_;  // 0: an empty slot (hopKey(0, 0) is no hop)
+  std::vector<std::int8_t> levels_;
+  std::size_t used_{0};
 };
 
 /// The rules of the climb's moves.
