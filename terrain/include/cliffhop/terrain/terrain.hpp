@@ -65,9 +65,9 @@ class Terrain {
   Terrain& operator=(const Terrain&) = delete;
 
   /// Loads \p path (`.bt` or `.ot`) and its site file if there is one. With a site file the
-  /// octree file is checked whole at once (octree_file.hpp's checkOctree) but built on first use. Without a site file
-  /// (an octree from elsewhere, such as a scan) the height field and the sites are derived
-  /// from the occupied voxels as for a scanned cloud, with \p spines and \p params.
+  /// octree file is checked whole at once (octree_file.hpp's checkOctree) but built on first use.
+  /// Without a site file (an octree from elsewhere, such as a scan) the height field and the sites
+  /// are derived from the occupied voxels as for a scanned cloud, with \p spines and \p params.
   /// InputError for a missing, truncated or corrupt file.
   [[nodiscard]] static Terrain load(const std::filesystem::path& path,
                                     const MicrospineParams& spines = {},
