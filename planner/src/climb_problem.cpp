@@ -179,20 +179,21 @@ void ClimbProblem::buildRoute() {
   const double goal_hi = goal_.place_xz_m ? goal_z_ + goal_.radius_m : goal_z_;
   const double margin =
       std::max(rules_.band_margin, robots() * scenario_.tethers.max_length + rules_.reach);
-  band_lo_ = std::min(start_lo, goal_lo) - margin;
-  band_hi_ = std::max(start_hi, goal_hi) + margin;
+  const double band_lo = std::min(start_lo, goal_lo) - margin;
+  const double band_hi = std::max(start_hi, goal_hi) + margin;
   std::vector<std::uint32_t> band;
-  sites_.inBand(band_lo_, band_hi_, band);
-  double x_max = -std::numeric_limits<double>::infinity();
-  double z_max = x_max;
-  x_min_ = z_min_ = std::numeric_limits<double>::infinity();
+  sites_.inBand(band_lo, band_hi, band);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
   for (std::uint32_t i : band) {
-    const Eigen::Vector3d& p = sites_.site(i).position;
-    x_min_ = std::min(x_min_, p.x());
-    x_max = std::max(x_max, p.x());
-    z_min_ = std::min(z_min_, p.z());
-    z_max = std::max(z_max, p.z());
+    lo = lo.cwiseMin(sites_.site(i).position);
+    hi = hi.cwiseMax(sites_.site(i).position);
   }
+  band_box_ = {lo, hi};
+  x_min_ = lo.x();
+  z_min_ = lo.z();
+  const double x_max = hi.x();
+  const double z_max = hi.z();
   // Rows of cells on a lattice fixed by the site source (its first site), not by the band:
   // the searches of one climb, each from where the last was planned round a hop, see the same
   // cells (a band cut off below the start would shift them).

@@ -27,17 +27,8 @@ StanceStateSpace::StanceStateSpace(std::shared_ptr<const ClimbProblem> problem)
     : problem_(std::move(problem)) {
   setName("Stance" + getName());
   type_ = ob::STATE_SPACE_TYPE_COUNT + 1;  // a space of our own
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
   // Over the band of the wall the search keeps to.
-  const SiteSource& sites = problem_->sites();
-  const std::array<double, 2> band = problem_->bandZ();
-  std::vector<std::uint32_t> in_band;
-  sites.inBand(band[0], band[1], in_band);
-  for (std::uint32_t i : in_band) {
-    lo = lo.cwiseMin(sites.site(i).position);
-    hi = hi.cwiseMax(sites.site(i).position);
-  }
+  const auto& [lo, hi] = problem_->bandBox();
   extent_ = robots() * std::max((hi - lo).norm(), 1e-3);
 }
 
@@ -147,18 +138,11 @@ StanceSampler::StanceSampler(const StanceStateSpace* space)
     o.z() = sites.site(s).position.z() - lowest;  // heights above the lowest
     offsets_.push_back(o);
   }
-  x_min_ = z_min_ = std::numeric_limits<double>::infinity();
-  x_max_ = z_max_ = -x_min_;
-  const std::array<double, 2> band = p.bandZ();
-  std::vector<std::uint32_t> in_band;
-  sites.inBand(band[0], band[1], in_band);
-  for (std::uint32_t i : in_band) {
-    const Eigen::Vector3d& q = sites.site(i).position;
-    x_min_ = std::min(x_min_, q.x());
-    x_max_ = std::max(x_max_, q.x());
-    z_min_ = std::min(z_min_, q.z());
-    z_max_ = std::max(z_max_, q.z());
-  }
+  const auto& [lo, hi] = p.bandBox();
+  x_min_ = lo.x();
+  x_max_ = hi.x();
+  z_min_ = lo.z();
+  z_max_ = hi.z();
   // Only the wall between the start and the goal matters.
   const double reach = p.goal().isPlace() ? p.goal().radius_m : 0.0;
   z_min_ = std::max(z_min_, std::min(p.startZ(), p.goalZ() - reach) - 1.0);

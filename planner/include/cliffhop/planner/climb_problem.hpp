@@ -239,8 +239,9 @@ class ClimbProblem {
   /// joins to those of \p stance's sites: as high as the coarse route lets the formation go.
   [[nodiscard]] double reachableTopZ(std::span<const std::uint32_t> stance) const;
 
-  /// The band of the wall the search keeps to, frame W [m] (ClimbRules::band_margin).
-  [[nodiscard]] std::array<double, 2> bandZ() const { return {band_lo_, band_hi_}; }
+  /// The box of the sites within the band of the wall the search keeps to
+  /// (ClimbRules::band_margin), frame W [m]: lowest and highest x, y and z.
+  [[nodiscard]] const std::array<Eigen::Vector3d, 2>& bandBox() const { return band_box_; }
 
   /// The coarse route's distance to go at each cell centre, row-major by z then x [m], and
   /// its grid, for reports.
@@ -282,7 +283,7 @@ class ClimbProblem {
   std::vector<int> hub_robots_;
   std::vector<std::array<int, 2>> robot_pairs_;
   // Coarse route.
-  double band_lo_{0.0}, band_hi_{0.0};
+  std::array<Eigen::Vector3d, 2> band_box_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double x_min_{0.0}, z_min_{0.0};
   int nx_{0}, nz_{0};
   std::vector<double> route_;
