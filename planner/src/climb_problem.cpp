@@ -88,6 +88,7 @@ ClimbProblem::ClimbProblem(const Scenario& scenario, const SiteSource& sites,
   if (!(rules_.reach > 0.0)) throw InputError("must be > 0", "reach");
   if (!(rules_.route_cell > 0.0)) throw InputError("must be > 0", "route_cell");
   std::sort(rules_.banned_hops.begin(), rules_.banned_hops.end());
+  banned_ = rules_.banned_hops;
   if (rules_.hop_at_once < 1 || rules_.hop_at_once >= robots()) {
     throw InputError("must be 1 to " + std::to_string(robots() - 1) + ", got " +
                          std::to_string(rules_.hop_at_once),
@@ -423,8 +424,17 @@ int ClimbProblem::screenArc(std::uint32_t from, std::uint32_t to, bool bowed) co
 }
 
 bool ClimbProblem::banned(std::uint32_t from, std::uint32_t to) const {
-  return !rules_.banned_hops.empty() &&
-         std::binary_search(rules_.banned_hops.begin(), rules_.banned_hops.end(), hopKey(from, to));
+  return !banned_.empty() && std::binary_search(banned_.begin(), banned_.end(), hopKey(from, to));
+}
+
+void ClimbProblem::ban(std::span<const std::uint64_t> keys) const {
+  for (std::uint64_t key : keys) {
+    auto at = std::lower_bound(banned_.begin(), banned_.end(), key);
+    if (at != banned_.end() && *at == key) continue;
+    banned_.insert(at, key);
+    // The landings ranked from the hop's site left it out only if it was banned then.
+    from_cache_.erase(static_cast<std::uint32_t>(key >> 32U));
+  }
 }
 
 std::optional<HopCost> ClimbProblem::hop(std::uint32_t from, std::uint32_t to,

@@ -21,10 +21,29 @@ namespace cliffhop::planner {
 
 namespace ob = ompl::base;
 
+namespace {
+
+// The step into \p stance from \p prev: the robots that moved and the contingency margin of
+// the stance they left (costs left to the caller).
+SearchStep stepInto(const ClimbProblem& problem, const std::vector<std::uint32_t>& prev,
+                    std::vector<std::uint32_t> stance) {
+  SearchStep st;
+  st.stance = std::move(stance);
+  for (std::size_t r = 0; r < st.stance.size(); ++r) {
+    if (st.stance[r] != prev[r]) st.robots.push_back(static_cast<int>(r));
+  }
+  int moved = 0;
+  const formation::RobotMask mask = ompl_climb::movedRobots(prev, st.stance, moved);
+  st.contingency_margin = problem.leave(prev, mask).contingency_margin;
+  return st;
+}
+
+}  // namespace
+
 SearchResult searchStances(const Scenario& s, const SiteSource& sites, const HopCostModel& costs,
                            const std::vector<std::uint32_t>& start, const ClimbGoal& goal,
                            const SearchOptions& o, const std::function<bool()>& stop,
-                           const ProgressFn& progress) {
+                           const ProgressFn& progress, const PathCheck& check) {
   if (!(o.heuristic_weight >= 1.0)) {
     throw InputError("must be >= 1, got " + formatNumber(o.heuristic_weight),
                      "plan.heuristic_weight");
@@ -68,6 +87,28 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
     out.reason = "the start stance is not valid: " + first.reason;
     return out;
   }
+  // The steps as the check last saw them: a commit after a repair changes only the tail.
+  std::vector<SearchStep> checked;
+  if (ours && check) {
+    ours->setCommitCheck([&](const std::vector<std::vector<std::uint32_t>>& committed) {
+      std::size_t same = 0;
+      while (same < checked.size() && same < committed.size() &&
+             checked[same].stance == committed[same]) {
+        ++same;
+      }
+      checked.resize(same);
+      for (std::size_t k = same; k < committed.size(); ++k) {
+        if (k == 0) {
+          checked.push_back(SearchStep{committed[0], {}, {}, first.equilibrium_margin});
+        } else {
+          checked.push_back(stepInto(*problem, committed[k - 1], committed[k]));
+        }
+      }
+      const PathVerdict v = check(checked);
+      problem->ban(v.ban);
+      return ompl_climb::StanceSearchPlanner::CommitVerdict{v.refused, v.resume, v.stop};
+    });
+  }
   const ob::PlannerStatus status = setup.simpleSetup().solve(ptc);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // OMPL reports TIMEOUT for a search that ran out of moves too: only the condition itself
@@ -81,8 +122,9 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   if (ours) {
     out.expansions = ours->expansions();
     out.generated = ours->generated();
+    out.best_height = ours->bestHeight();
+    out.stopped_by_check = ours->stoppedByCheck();
   }
-  if (ours) out.best_height = ours->bestHeight();
   out.top_z = -std::numeric_limits<double>::infinity();
   for (std::uint32_t site : start) out.top_z = std::max(out.top_z, sites.site(site).position.z());
   if (ours) out.top_z = std::max(out.top_z, ours->topZ());
@@ -90,18 +132,15 @@ SearchResult searchStances(const Scenario& s, const SiteSource& sites, const Hop
   problem->allowBowedArcs(true);
   for (const ompl_climb::ClimbSetup::Step& step : setup.solutionSteps()) {
     SearchStep st;
-    st.stance = step.stance;
-    st.robots = step.robots;
     if (!out.path.empty()) {
       const std::vector<std::uint32_t>& prev = out.path.back().stance;
-      int moved = 0;
-      const formation::RobotMask mask = ompl_climb::movedRobots(prev, st.stance, moved);
+      st = stepInto(*problem, prev, step.stance);
       for (int r : st.robots) {
         const auto rs = static_cast<std::size_t>(r);
         st.costs.push_back(problem->hop(prev[rs], st.stance[rs]).value_or(HopCost{}));
       }
-      st.contingency_margin = problem->leave(prev, mask).contingency_margin;
     } else {
+      st.stance = step.stance;
       st.contingency_margin = first.equilibrium_margin;
     }
     out.best_height = std::max(out.best_height, problem->heightClimbed(st.stance));
@@ -219,13 +258,6 @@ std::optional<NoRoute> unreachable(const SiteSource& sites, const ClimbGoal& goa
 // Steps a search backs up from a hop that could not be solved exactly before it searches again.
 constexpr std::size_t kRepairBackup = 3;
 
-// Where a plan stood before a step of a path: hops planned, robots' masses, clock.
-struct Checkpoint {
-  std::size_t hops{0};
-  std::vector<double> mass;
-  double clock{0.0};
-};
-
 // Why a hop of a path failed: its robot (0-based), in words, and whether it was solved but its
 // flown path takes a tether taut.
 struct HopFailure {
@@ -234,74 +266,137 @@ struct HopFailure {
   bool flown_taut{false};
 };
 
-// Solve the hops of path[1..] exactly onto \p plan, the robots at \p mass [kg] and the clock at
-// \p clock [s] (both advanced). Returns the index of the step whose hop failed (0 for none), and
-// its robot and why in \p failed; \p before, when given, gets the checkpoint
-// before every step (index k - 1 for step k). \p progress hears of the hops solved. A step
-// whose robots, flying their exact hops, take a tether of theirs beyond \p flown_reach [m] fails
-// too (negative: not checked).
-std::size_t solvePath(const Scenario& s, const SiteSource& sites,
-                      const std::vector<SearchStep>& path, Plan& plan, std::vector<double>& mass,
-                      double& clock, HopFailure& failed, std::vector<Checkpoint>* before = nullptr,
-                      const ProgressFn& progress = {}, double flown_reach = -1.0) {
-  std::string& why = failed.why;
-  std::size_t total = 0;
-  for (std::size_t k = 1; k < path.size(); ++k) total += path[k].robots.size();
-  std::size_t solved = 0;
-  for (std::size_t k = 1; k < path.size(); ++k) {
-    if (progress) {
-      progress(
-          static_cast<double>(solved) / static_cast<double>(total),
-          "exact hops: " + std::to_string(solved) + " of " + std::to_string(total) + " solved");
+// A plan's hops solved exactly along a path that grows and is cut back: the steps solved so far
+// (the start first) and where the plan stood before each, so that a path that changes from
+// some step on is solved again from that step only. The robots' masses and the clock advance
+// with the hops; the hops of one step start together, the next step when the last has landed.
+class ExactPath {
+ public:
+  // \p flown_reach [m]: a step whose robots, flying their exact hops, take a tether of theirs
+  // beyond it fails too (negative: not checked).
+  ExactPath(const Scenario& s, const SiteSource& sites, Plan& plan, double flown_reach)
+      : s_(s),
+        sites_(sites),
+        plan_(plan),
+        flown_reach_(flown_reach),
+        mass_(plan.start_sites.size(), s.robot.mass) {}
+
+  // Make the plan's hops those of \p path, whose first stance is the step \p offset of the
+  // steps solved: the steps it shares with them stand, the rest are solved. Returns the index
+  // of the step that failed, counted from the start (0: none), its robot and why in \p failed;
+  // the steps before it stand. \p progress hears of the hops solved of the new ones.
+  std::size_t follow(const std::vector<SearchStep>& path, std::size_t offset, HopFailure& failed,
+                     const ProgressFn& progress = {}) {
+    if (path.empty()) return 0;
+    if (steps_.empty()) {
+      steps_.push_back(path.front());
+      before_.push_back(here());
     }
-    solved += path[k].robots.size();
-    if (before) before->push_back({plan.hops.size(), mass, clock});
-    const SearchStep& prev = path[k - 1];
-    const SearchStep& step = path[k];
+    std::size_t i = 1;
+    while (i < path.size() && offset + i < steps_.size() &&
+           steps_[offset + i].stance == path[i].stance) {
+      ++i;
+    }
+    const std::size_t g = offset + i;
+    if (g < steps_.size()) {  // the path leaves the steps solved here: back to before it
+      const Checkpoint& c = before_[g];
+      plan_.hops.resize(c.hops);
+      mass_ = c.mass;
+      clock_ = c.clock;
+      steps_.resize(g);
+      before_.resize(g);
+    }
+    std::size_t total = 0;
+    for (std::size_t k = i; k < path.size(); ++k) total += path[k].robots.size();
+    std::size_t solved = 0;
+    for (std::size_t k = i; k < path.size(); ++k) {
+      if (progress) {
+        progress(
+            static_cast<double>(solved) / static_cast<double>(total),
+            "exact hops: " + std::to_string(solved) + " of " + std::to_string(total) + " solved");
+      }
+      solved += path[k].robots.size();
+      Checkpoint c = here();
+      if (!solveStep(steps_.back(), path[k], failed)) return offset + k;
+      before_.push_back(std::move(c));
+      steps_.push_back(path[k]);
+    }
+    return 0;
+  }
+
+  // The steps solved, the start first.
+  [[nodiscard]] const std::vector<SearchStep>& steps() const { return steps_; }
+  // Hops solved exactly, repairs' re-solves included.
+  [[nodiscard]] std::size_t hopsSolved() const { return hops_solved_; }
+
+ private:
+  // Where a plan stood before a step: hops planned, robots' masses, clock.
+  struct Checkpoint {
+    std::size_t hops{0};
+    std::vector<double> mass;
+    double clock{0.0};
+  };
+  [[nodiscard]] Checkpoint here() const { return {plan_.hops.size(), mass_, clock_}; }
+
+  // Solve the hops of \p step from \p prev onto the plan; false, and why, when one fails.
+  bool solveStep(const SearchStep& prev, const SearchStep& step, HopFailure& failed) {
     double longest = 0.0;
     std::vector<PlannedHop> hops;
     std::vector<std::vector<Eigen::Vector3d>> flown(step.robots.size());
     for (std::size_t j = 0; j < step.robots.size(); ++j) {
       const int robot = step.robots[j];
       const auto r = static_cast<std::size_t>(robot);
+      ++hops_solved_;
       std::optional<PlannedHop> hop =
-          solveExactHop(s, sites, robot, prev.stance[r], step.stance[r], mass[r], clock, why,
-                        nullptr, flown_reach >= 0.0 ? &flown[j] : nullptr);
+          solveExactHop(s_, sites_, robot, prev.stance[r], step.stance[r], mass_[r], clock_,
+                        failed.why, nullptr, flown_reach_ >= 0.0 ? &flown[j] : nullptr);
       if (!hop) {
         failed.robot = robot;
-        return k;
+        failed.flown_taut = false;
+        return false;
       }
       hop->contingency_margin = step.contingency_margin;
       longest = std::max(longest, hop->duration);
       hops.push_back(std::move(*hop));
     }
-    if (flown_reach >= 0.0) {
+    if (flown_reach_ >= 0.0) {
       // The search kept the tethers slack along the chords; the robots fly their own paths.
       std::vector<Eigen::Vector3d> centres;
       for (std::uint32_t site : prev.stance) {
-        centres.push_back(sites.robotCentre(site, s.robot.radius()));
+        centres.push_back(sites_.robotCentre(site, s_.robot.radius()));
       }
-      if (const auto taut = tautAlongFlights(s.tethers, std::move(centres), step.robots, flown,
-                                             kFlownPathInterval, flown_reach)) {
+      if (const auto taut = tautAlongFlights(s_.tethers, std::move(centres), step.robots, flown,
+                                             kFlownPathInterval, flown_reach_)) {
         failed.robot = taut->robot;
         failed.flown_taut = true;
         const Eigen::Vector3d& p =
-            sites.site(step.stance[static_cast<std::size_t>(taut->robot)]).position;
-        why = "robot " + std::to_string(taut->robot + 1) + "'s hop to (" + formatNumber(p.x(), 4) +
-              ", " + formatNumber(p.z(), 4) + "), flown, needs its tethers " +
-              formatNumber(taut->span, 4) + " m long " + formatNumber(taut->time, 3) +
-              " s after take-off to stay slack: " + std::string(kTautInFlight);
-        return k;
+            sites_.site(step.stance[static_cast<std::size_t>(taut->robot)]).position;
+        failed.why = "robot " + std::to_string(taut->robot + 1) + "'s hop to (" +
+                     formatNumber(p.x(), 4) + ", " + formatNumber(p.z(), 4) +
+                     "), flown, needs its tethers " + formatNumber(taut->span, 4) + " m long " +
+                     formatNumber(taut->time, 3) +
+                     " s after take-off to stay slack: " + std::string(kTautInFlight);
+        return false;
       }
     }
     for (PlannedHop& h : hops) {
-      mass[static_cast<std::size_t>(h.robot - 1)] -= h.propellant;
-      plan.hops.push_back(std::move(h));
+      mass_[static_cast<std::size_t>(h.robot - 1)] -= h.propellant;
+      plan_.hops.push_back(std::move(h));
     }
-    clock += longest;
+    clock_ += longest;
+    return true;
   }
-  return 0;
-}
+
+  const Scenario& s_;
+  const SiteSource& sites_;
+  Plan& plan_;
+  double flown_reach_;
+  std::vector<double> mass_;
+  double clock_{0.0};
+  std::vector<SearchStep> steps_;
+  std::vector<Checkpoint> before_;  // before_[k]: where the plan stood before step k
+  std::size_t hops_solved_{0};
+};
 
 void startPlan(const Scenario& s, const SiteSource& sites, const std::vector<std::uint32_t>& start,
                Plan& plan) {
@@ -329,10 +424,9 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
     return out;
   }
   startPlan(s, sites, search.path.front().stance, plan);
-  std::vector<double> mass(search.path.front().stance.size(), s.robot.mass);
-  double clock = 0.0;
+  ExactPath exact(s, sites, plan, -1.0);
   HopFailure why;
-  const std::size_t failed = solvePath(s, sites, search.path, plan, mass, clock, why);
+  const std::size_t failed = exact.follow(search.path, 0, why);
   plan.computeTotals();
   if (failed > 0) {
     out.status = PlanStatus::unsolved_hops;
@@ -376,31 +470,93 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   };
   SearchOptions o = options;
   if (!o.rules.arc_cache) o.rules.arc_cache = std::make_shared<ArcScreenCache>();
+  ExactPath exact(s, sites, plan,
+                  o.rules.flight_slack >= 0.0 && o.rules.flown_slack >= 0.0
+                      ? s.tethers.rest_length + o.rules.flight_slack + o.rules.flown_slack
+                      : -1.0);
+  using SteadyClock = std::chrono::steady_clock;
+  auto since = [](SteadyClock::time_point t) {
+    return std::chrono::duration<double>(SteadyClock::now() - t).count();
+  };
+  // The hops to ban for a step that failed (index \p failed of the steps solved): its robot's
+  // hop, and when its flown path took a tether taut, the landings beside it from the same site
+  // (flown the same way, they take the same tether taut: ban them too, rather than find them
+  // one repair at a time).
+  auto bansFor = [&](const std::vector<SearchStep>& path, std::size_t at, const HopFailure& why) {
+    const auto r = static_cast<std::size_t>(why.robot);
+    const std::uint32_t hop_from = path[at - 1].stance[r];
+    const std::uint32_t hop_to = path[at].stance[r];
+    std::vector<std::uint64_t> keys{hopKey(hop_from, hop_to)};
+    if (why.flown_taut && o.rules.flown_ban_radius > 0.0) {
+      std::vector<std::uint32_t> beside;
+      sites.near(sites.site(hop_to).position, o.rules.flown_ban_radius, beside);
+      for (std::uint32_t t : beside) {
+        if (t != hop_to) keys.push_back(hopKey(hop_from, t));
+      }
+    }
+    o.rules.banned_hops.insert(o.rules.banned_hops.end(), keys.begin(), keys.end());
+    return keys;
+  };
+  std::string last_why;  // why the last hop planned round failed
+  bool gave_up = false;  // max_repairs hops failed and another did
+  // The step of the steps solved that each search starts from.
+  std::size_t offset = 0;
   std::vector<std::uint32_t> from = start;
-  std::vector<double> mass(start.size(), s.robot.mass);
-  double clock = 0.0;
   double top_z = -std::numeric_limits<double>::infinity();
-  for (int repairs = 0;; ++repairs) {
+  for (;;) {
+    double checking_s = 0.0;  // of this search's time, the hops solved as it committed them
+    // The stance search's segments are solved as it commits them: a hop that fails sends it
+    // back a few steps, round the hop, and costs one segment's search.
+    const PathCheck check = [&](const std::vector<SearchStep>& path) {
+      const auto t = SteadyClock::now();
+      HopFailure why;
+      const std::size_t failed = exact.follow(path, offset, why);
+      PathVerdict v;
+      if (failed > 0) {
+        const std::size_t at = failed - offset;
+        last_why = why.why;
+        v.refused = at;
+        if (out.repairs >= max_repairs) {
+          gave_up = true;
+          v.stop = true;
+        } else {
+          ++out.repairs;
+          v.ban = bansFor(path, at, why);
+          v.resume = at - 1 - std::min<std::size_t>(at - 1, kRepairBackup);
+        }
+      }
+      checking_s += since(t);
+      return v;
+    };
     ProgressFn searching;
     if (progress) {
       // The search measures from where it starts: after a repair, from the stance it backed to.
       const std::string label =
-          repairs == 0 ? "search: "
-                       : "search again after " + std::to_string(repairs) + " unsolvable hops: ";
-      searching = [&progress, label](double f, const std::string& what) {
-        progress(f, label + what);
+          out.repairs == 0
+              ? "search: "
+              : "search again after " + std::to_string(out.repairs) + " unsolvable hops: ";
+      searching = [&progress, &exact, label](double f, const std::string& what) {
+        progress(f,
+                 label + what + ", " + std::to_string(exact.hopsSolved()) + " hops solved exactly");
       };
     }
     const SearchResult found =
-        searchStances(s, sites, costs, from, goalFrom(from), o, {}, searching);
+        searchStances(s, sites, costs, from, goalFrom(from), o, {}, searching, check);
+    out.exact_s += checking_s;
+    out.search_s += std::max(0.0, found.seconds - checking_s);
     top_z = std::max(top_z, found.top_z);
+    if (gave_up) {
+      out.status = PlanStatus::unsolved_hops;
+      out.reason =
+          std::to_string(out.repairs) + " hops could not be solved exactly; the last: " + last_why;
+      break;
+    }
+    // The hops of the path that no check saw: a planner that does not commit segments, or a
+    // path the search fell back to.
+    const auto solving = SteadyClock::now();
     HopFailure why;
-    std::vector<Checkpoint> before;
-    const std::size_t failed =
-        solvePath(s, sites, found.path, plan, mass, clock, why, &before, progress,
-                  o.rules.flight_slack >= 0.0 && o.rules.flown_slack >= 0.0
-                      ? s.tethers.rest_length + o.rules.flight_slack + o.rules.flown_slack
-                      : -1.0);
+    const std::size_t failed = exact.follow(found.path, offset, why, progress);
+    out.exact_s += since(solving);
     if (failed == 0) {
       out.status = found.status;
       if (!out.solved()) out.reason = found.reason;
@@ -432,33 +588,18 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
       }
       break;
     }
-    if (repairs >= max_repairs) {
+    if (out.repairs >= max_repairs) {
       out.status = PlanStatus::unsolved_hops;
       out.reason =
-          std::to_string(repairs) + " hops could not be solved exactly; the last: " + why.why;
+          std::to_string(out.repairs) + " hops could not be solved exactly; the last: " + why.why;
       break;
     }
-    // Ban the hop and go on from a few steps before it (the stance just before may have no
-    // other way on), dropping the hops planned since.
-    const auto r = static_cast<std::size_t>(why.robot);
-    const std::uint32_t hop_from = found.path[failed - 1].stance[r];
-    const std::uint32_t hop_to = found.path[failed].stance[r];
-    o.rules.banned_hops.push_back(hopKey(hop_from, hop_to));
-    if (why.flown_taut && o.rules.flown_ban_radius > 0.0) {
-      // A landing beside it, flown the same way, takes the same tether taut: ban those too,
-      // rather than find them one search at a time.
-      std::vector<std::uint32_t> beside;
-      sites.near(sites.site(hop_to).position, o.rules.flown_ban_radius, beside);
-      for (std::uint32_t t : beside) {
-        if (t != hop_to) o.rules.banned_hops.push_back(hopKey(hop_from, t));
-      }
-    }
-    const std::size_t back = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
-    plan.hops.resize(before[back].hops);
-    mass = before[back].mass;
-    clock = before[back].clock;
-    from = found.path[back].stance;
+    // Ban the hop and search again from a few steps before it (the stance just before may have
+    // no other way on); the steps solved since are dropped when the new path leaves them.
     ++out.repairs;
+    bansFor(found.path, failed - offset, why);
+    offset = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
+    from = exact.steps()[offset].stance;
   }
   plan.computeTotals();
   return out;

@@ -256,34 +256,129 @@ TEST(StanceSearch, AStartInAPocketOfTheRockIsLeftForAnotherPlaceAlongTheFoot) {
   for (const PlannedHop& h : r.plan.hops) EXPECT_GE(h.to_W.x(), 5.0 - 1e-9) << "robot " << h.robot;
 }
 
-TEST(StanceSearch, ProgressTellsOfTheSearchThenOfTheExactHops) {
-  // Reports come from the search (height reached of the goal, stances expanded) and then
-  // from the exact solves (hops solved of the path's), each share in [0, 1] and growing.
+TEST(StanceSearch, ProgressTellsOfTheHeightTheStancesAndTheHopsSolved) {
+  // The stance search solves each segment's hops as it commits it: every report tells of the
+  // height reached of the goal, the stances expanded and the hops solved exactly so far, each
+  // share in [0, 1] and growing, the hops solved never fewer; the last, after the last segment,
+  // counts every hop of the plan.
   const Wall w;
   std::vector<std::pair<double, std::string>> heard;
   const PlanResult r = planClimb(
       w.scenario, w.sites, marsTable(), w.start, 3.0, SearchOptions{}, "propellant", kMaxRepairs,
       [&heard](double f, const std::string& what) { heard.emplace_back(f, what); });
   ASSERT_TRUE(r.solved()) << r.reason;
-  std::vector<double> search, exact;
+  ASSERT_EQ(r.repairs, 0);  // so the hops solved are the plan's
+  ASSERT_FALSE(heard.empty());
+  std::vector<double> shares;
+  std::vector<long> solved;
   for (const auto& [f, what] : heard) {
     EXPECT_GE(f, 0.0) << what;
     EXPECT_LE(f, 1.0) << what;
-    if (what.rfind("search: ", 0) == 0) {
-      EXPECT_TRUE(exact.empty()) << "the search reports after the exact hops began: " << what;
-      EXPECT_THAT(what, HasSubstr("stances expanded"));
-      search.push_back(f);
-    } else {
-      EXPECT_THAT(what, HasSubstr("exact hops: "));
-      exact.push_back(f);
+    EXPECT_EQ(what.rfind("search: ", 0), 0U) << what;
+    EXPECT_THAT(what, HasSubstr("stances expanded"));
+    const std::size_t at = what.find(" hops solved exactly");
+    ASSERT_NE(at, std::string::npos) << what;
+    const std::size_t comma = what.rfind(", ", at);
+    ASSERT_NE(comma, std::string::npos) << what;
+    solved.push_back(std::stol(what.substr(comma + 2, at - comma - 2)));
+    shares.push_back(f);
+  }
+  EXPECT_TRUE(std::is_sorted(shares.begin(), shares.end()));
+  EXPECT_GE(shares.back(), 0.9);  // the last segment reaches the goal
+  EXPECT_TRUE(std::is_sorted(solved.begin(), solved.end()));
+  EXPECT_EQ(solved.back(), static_cast<long>(r.plan.hops.size()));
+}
+
+TEST(StanceSearch, APlannerWithoutSegmentsTellsOfTheExactHopsAfterItsSearch) {
+  // OMPL's sampling planners hand over the whole path: its hops are solved after the search,
+  // one report before each step's hops, from 0 and growing.
+  const Wall w;
+  SearchOptions o;
+  o.planner = "rrt";
+  o.time_limit = 10.0;
+  std::vector<std::pair<double, std::string>> heard;
+  const PlanResult r =
+      planClimb(w.scenario, w.sites, marsTable(), w.start, 1.0, o, "propellant", kMaxRepairs,
+                [&heard](double f, const std::string& what) { heard.emplace_back(f, what); });
+  ASSERT_TRUE(r.solved()) << r.reason;
+  std::vector<double> exact;
+  for (const auto& [f, what] : heard) {
+    if (what.rfind("exact hops: ", 0) == 0) exact.push_back(f);
+  }
+  ASSERT_FALSE(exact.empty());
+  EXPECT_EQ(exact.front(), 0.0);
+  EXPECT_TRUE(std::is_sorted(exact.begin(), exact.end()));
+  EXPECT_LE(exact.size(), r.plan.hops.size());  // one before each step, of one hop or more
+}
+
+TEST(StanceSearch, AStepTheCheckRefusesIsPlannedRoundFromWhereItBacksUp) {
+  // A check of the committed path refuses the last step of the first path of five stances or
+  // more it sees and bans its hop, backing up two stances: the search keeps the stances before
+  // those, searches on round the ban, and reaches the goal without the hop.
+  const Wall w;
+  SearchOptions o;
+  o.horizon = 1.0;  // segments of a metre: the goal is several of them
+  std::vector<std::vector<SearchStep>> seen;
+  std::size_t refusing = 0, refused = 0, resume = 0;  // the check that refused, what, whence
+  std::uint64_t banned = 0;
+  const PathCheck check = [&](const std::vector<SearchStep>& path) {
+    seen.push_back(path);
+    PathVerdict v;
+    if (refused == 0 && path.size() >= 5) {
+      refusing = seen.size() - 1;
+      refused = path.size() - 1;
+      resume = refused - 2;
+      const SearchStep& step = path[refused];
+      const auto r = static_cast<std::size_t>(step.robots.at(0));
+      banned = hopKey(path[refused - 1].stance[r], step.stance[r]);
+      v.refused = refused;
+      v.resume = resume;
+      v.ban = {banned};
+    }
+    return v;
+  };
+  const SearchResult r =
+      searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, o, {}, {}, check);
+  ASSERT_TRUE(r.solved()) << r.reason;
+  ASSERT_GT(refused, 0U);
+  ASSERT_GE(seen.size(), refusing + 2);  // a segment round the refused step, at least
+  // Every later check sees the stances up to the resume point unchanged.
+  for (std::size_t c = refusing + 1; c < seen.size(); ++c) {
+    ASSERT_GT(seen[c].size(), resume);
+    for (std::size_t k = 0; k <= resume; ++k) {
+      EXPECT_EQ(seen[c][k].stance, seen[refusing][k].stance) << "check " << c << ", stance " << k;
     }
   }
-  ASSERT_FALSE(search.empty());
-  EXPECT_TRUE(std::is_sorted(search.begin(), search.end()));
-  EXPECT_GE(search.back(), 0.9);                // the last segment reaches the goal
-  ASSERT_EQ(exact.size(), r.plan.hops.size());  // one report before each step's hop
-  EXPECT_TRUE(std::is_sorted(exact.begin(), exact.end()));
-  EXPECT_EQ(exact.front(), 0.0);
+  // The path the search returns is the one the last check saw, without the banned hop.
+  ASSERT_EQ(r.path.size(), seen.back().size());
+  for (std::size_t k = 1; k < r.path.size(); ++k) {
+    EXPECT_EQ(r.path[k].stance, seen.back()[k].stance) << k;
+    for (int robot : r.path[k].robots) {
+      const auto rs = static_cast<std::size_t>(robot);
+      EXPECT_NE(hopKey(r.path[k - 1].stance[rs], r.path[k].stance[rs]), banned) << k;
+    }
+  }
+  EXPECT_FALSE(r.stopped_by_check);
+}
+
+TEST(StanceSearch, ACheckThatSaysStopEndsTheSearchBeforeTheStepItRefuses) {
+  const Wall w;
+  SearchOptions o;
+  o.horizon = 1.0;
+  const PathCheck check = [](const std::vector<SearchStep>& path) {
+    PathVerdict v;
+    if (path.size() > 2) {
+      v.refused = 2;
+      v.stop = true;
+    }
+    return v;
+  };
+  const SearchResult r =
+      searchStances(w.scenario, w.sites, marsTable(), w.start, 3.0, o, {}, {}, check);
+  EXPECT_FALSE(r.solved());
+  EXPECT_TRUE(r.stopped_by_check);
+  ASSERT_EQ(r.path.size(), 2U);  // the start and the one step before the refused
+  EXPECT_EQ(r.path.front().stance, w.start);
 }
 
 TEST(StanceSearch, AWallWithoutAPlaceToStartSaysSo) {

@@ -332,6 +332,7 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     return ob::PlannerStatus::INVALID_START;
   }
   reason_.clear();
+  stopped_by_check_ = false;
   p.allowBowedArcs(false);
   SegmentSearch search(si_, *goal, *pdef_->getOptimizationObjective());
   std::vector<Stance> committed{
@@ -353,6 +354,28 @@ ob::PlannerStatus StanceSearchPlanner::solve(const ob::PlannerTerminationConditi
     if (!seg.stances.empty()) {
       segment_starts.push_back(committed.size() - 1);
       committed.insert(committed.end(), seg.stances.begin(), seg.stances.end());
+      if (check_) {
+        const CommitVerdict v = check_(committed);
+        if (v.refused > 0 && v.refused < committed.size()) {
+          if (v.stop) {
+            committed.resize(v.refused);
+            best_committed = committed;  // the stances the check let stand, not an older path
+            stopped_by_check_ = true;
+            stuck = "stopped by the check of the committed hops";
+            break;
+          }
+          // Search on from the stance the check backed up to, round what it banned, with the
+          // horizon and weight of a fresh segment (the arcs allowed stay as they were).
+          committed.resize(std::min(v.resume, v.refused - 1) + 1);
+          while (!segment_starts.empty() && segment_starts.back() >= committed.size() - 1) {
+            segment_starts.pop_back();
+          }
+          horizon = horizon_;
+          weight = weight_;
+          retries = 0;
+          continue;
+        }
+      }
       if (p.stanceToGo(committed.back()) < p.stanceToGo(best_committed.back())) {
         best_committed = committed;
       }

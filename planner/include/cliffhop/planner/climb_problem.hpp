@@ -224,6 +224,10 @@ class ClimbProblem {
   /// Forget the refusals and the cache (a new run).
   void clearRejections() const;
 
+  /// Ban the hops \p keys (hopKey) from here on, beside rules().banned_hops: hops a check of a
+  /// search's committed path refused as it went (StanceSearchPlanner::setCommitCheck).
+  void ban(std::span<const std::uint64_t> keys) const;
+
   /// Whether hops may take arcs bowed away from the rock (ClimbRules::arc_bulge) where the
   /// chord does not clear; off at first. A search turns them on where the chord-only moves
   /// leave it stuck: the exact hop follows a chord most reliably, and the robot flies it best.
@@ -301,6 +305,8 @@ class ClimbProblem {
   mutable std::unordered_map<std::uint32_t, FromSite> from_cache_;
   mutable double from_cache_weight_{-1.0};
   mutable bool bowed_arcs_{false};
+  // The hops banned: rules_.banned_hops and those banned since (ban), sorted.
+  mutable std::vector<std::uint64_t> banned_;
 };
 
 }  // namespace cliffhop::planner

@@ -54,6 +54,19 @@ struct SearchStep {
   double contingency_margin{0.0};     ///< of the stance the hops left from
 };
 
+/// What a check of a search's path answers (searchStances' \p check).
+struct PathVerdict {
+  std::size_t refused{0};  ///< index in the path of the first step refused; 0: none is
+  std::size_t resume{0};   ///< index of the stance to search on from when one is (< refused)
+  std::vector<std::uint64_t> ban;  ///< hops (hopKey) the search must not take from here on
+  bool stop{false};                ///< give up: the search ends before the refused step
+};
+
+/// A check of a search's path as the stance search commits it, segment by segment: given the
+/// start and every step committed so far (their costs left empty), it answers which step, if
+/// any, cannot be flown. The search then plans round it from the stance the check names.
+using PathCheck = std::function<PathVerdict(const std::vector<SearchStep>& path)>;
+
 /// The outcome of a search.
 struct SearchResult {
   PlanStatus status{PlanStatus::no_route};
@@ -71,7 +84,8 @@ struct SearchResult {
   /// (ClimbProblem::reachableTopZ).
   bool cut_off{false};
   double reachable_top_z{0.0};
-  double seconds{0.0};  ///< time the planner ran [s]
+  double seconds{0.0};           ///< time the planner ran [s]
+  bool stopped_by_check{false};  ///< the path check said stop (searchStances' check)
   /// Why moves were refused, most frequent first: the search's view of where it is stuck.
   std::vector<std::pair<std::string, std::size_t>> rejections;
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }
@@ -80,23 +94,26 @@ struct SearchResult {
 /// Search for stances from \p start until every robot's site is at \p goal: a height above the
 /// start's lowest site (along the coarse route on a real cliff), or within a place's radius. \p
 /// stop, when given, ends the search early when it returns true; \p progress hears of the height
-/// reached and the stances expanded (stance-search). Throws InputError for options out of range or
-/// an unknown planner.
+/// reached and the stances expanded (stance-search). \p check, when given, sees the path as the
+/// stance search commits it (PathCheck; the other planners ignore it). Throws InputError for
+/// options out of range or an unknown planner.
 [[nodiscard]] SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
                                          const HopCostModel& costs,
                                          const std::vector<std::uint32_t>& start,
                                          const ClimbGoal& goal, const SearchOptions& options,
                                          const std::function<bool()>& stop = {},
-                                         const ProgressFn& progress = {});
+                                         const ProgressFn& progress = {},
+                                         const PathCheck& check = {});
 /// The search to \p goal_height [m] above the start.
 [[nodiscard]] inline SearchResult searchStances(const Scenario& scenario, const SiteSource& sites,
                                                 const HopCostModel& costs,
                                                 const std::vector<std::uint32_t>& start,
                                                 double goal_height, const SearchOptions& options,
                                                 const std::function<bool()>& stop = {},
-                                                const ProgressFn& progress = {}) {
+                                                const ProgressFn& progress = {},
+                                                const PathCheck& check = {}) {
   return searchStances(scenario, sites, costs, start, ClimbGoal::ofHeight(goal_height), options,
-                       stop, progress);
+                       stop, progress, check);
 }
 
 /// A plan from a search path: every hop solved exactly (exact_hop.hpp) at the robot's mass;

@@ -15,11 +15,19 @@
 /// heuristic is the objective's cost-to-go. Within a segment the plan costs at most
 /// heuristic_weight times the best (weight 1: optimal within the candidate moves).
 ///
+/// A check of the committed stances (setCommitCheck) sees each segment as it is committed: a
+/// step it refuses (a hop that cannot be flown) is cut off with the steps after it, the search
+/// backs up to the stance the check names and searches on from there, round whatever the check
+/// banned. A repair costs one segment, not a search of the rest of the climb.
+///
 /// The space information must be a control::SpaceInformation over a StanceStateSpace with a
 /// HopControlSpace: the solution is a control::PathControl whose controls are the hops.
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <ompl/base/Planner.h>
 
@@ -55,6 +63,24 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   /// reached, and "12.3 of 50 m, 4512 stances expanded".
   void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
 
+  /// What a check of the committed stances answers.
+  struct CommitVerdict {
+    /// Index of the first committed stance whose step into it is refused; 0: none is.
+    std::size_t refused{0};
+    /// Index of the stance to search on from (< refused) when one is refused.
+    std::size_t resume{0};
+    /// Give up: the solve ends at the stance before the refused step.
+    bool stop{false};
+  };
+  /// Called with every stance committed so far, the start first, each time a segment is
+  /// committed. The check bans what it refuses in the problem (ClimbProblem::ban) before it
+  /// answers; the stances before the first it has not seen are the ones it saw last time.
+  using CommitCheck =
+      std::function<CommitVerdict(const std::vector<std::vector<std::uint32_t>>& committed)>;
+  void setCommitCheck(CommitCheck check) { check_ = std::move(check); }
+  /// Whether the last solve ended because the check said stop.
+  [[nodiscard]] bool stoppedByCheck() const { return stopped_by_check_; }
+
   /// Why the last solve did not reach the goal (empty when it did).
   [[nodiscard]] const std::string& lastReason() const { return reason_; }
   /// Stances expanded and successors checked by the last solve.
@@ -71,6 +97,8 @@ class StanceSearchPlanner final : public ompl::base::Planner {
   unsigned int max_expansions_{20000};
   std::string reason_;
   ProgressFn progress_;
+  CommitCheck check_;
+  bool stopped_by_check_{false};
   std::size_t expansions_{0};
   std::size_t generated_{0};
   double best_height_{0.0};
