@@ -88,13 +88,15 @@ Run run(const planner::Scenario& s, double goal, int seed) {
   const PlanResult plan = planner.plan(request);
   std::size_t shot = 0;
   for (const planner::PlannedHop& h : plan.plan.hops) shot += h.solver != "ipopt";
-  phases.push_back(phase(
-      "plan", t,
-      plan.solved() ? std::to_string(plan.plan.hops.size()) + " hops (" + std::to_string(shot) +
-                          " by the shooting, " + std::to_string(plan.repairs) +
-                          " replanned round; search " + formatNumber(plan.search_s, 3) +
-                          " s, exact hops " + formatNumber(plan.exact_s, 3) + " s)"
-                    : "not solved: " + plan.reason));
+  phases.push_back(phase("plan", t,
+                         plan.solved()
+                             ? std::to_string(plan.plan.hops.size()) + " hops (" +
+                                   std::to_string(shot) + " by the shooting, " +
+                                   std::to_string(plan.repairs) + " replanned round; search " +
+                                   formatNumber(plan.search_s.value_or(0.0), 3) + " s, " +
+                                   std::to_string(plan.exact_solves) + " exact solves " +
+                                   formatNumber(plan.exact_s.value_or(0.0), 3) + " s)"
+                             : "not solved: " + plan.reason));
 
   t = Clock{};
   SimulationResult sim;

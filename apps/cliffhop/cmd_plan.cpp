@@ -180,6 +180,10 @@ void printJsonSummary(const planner::PlanResult& r, const nlohmann::ordered_json
   j["planner"] = r.plan.planner;
   j["wall_time_s"] = seconds;
   j["repairs"] = r.repairs;
+  // Where the time went, for a plan made by searches (null for the fixed gait).
+  j["search_s"] = r.search_s ? nlohmann::ordered_json(*r.search_s) : nullptr;
+  j["exact_hops_s"] = r.exact_s ? nlohmann::ordered_json(*r.exact_s) : nullptr;
+  j["exact_solves"] = r.search_s ? nlohmann::ordered_json(r.exact_solves) : nullptr;
   if (flown.hops > 0) {
     j["flown"] = {{"hops", flown.hops},
                   {"missing_over_m", Flown::kTolerance},

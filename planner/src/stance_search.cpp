@@ -542,8 +542,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     }
     const SearchResult found =
         searchStances(s, sites, costs, from, goalFrom(from), o, {}, searching, check);
-    out.exact_s += checking_s;
-    out.search_s += std::max(0.0, found.seconds - checking_s);
+    out.exact_s = out.exact_s.value_or(0.0) + checking_s;
+    out.search_s = out.search_s.value_or(0.0) + std::max(0.0, found.seconds - checking_s);
     top_z = std::max(top_z, found.top_z);
     if (gave_up) {
       out.status = PlanStatus::unsolved_hops;
@@ -556,7 +556,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     const auto solving = SteadyClock::now();
     HopFailure why;
     const std::size_t failed = exact.follow(found.path, offset, why, progress);
-    out.exact_s += since(solving);
+    out.exact_s = *out.exact_s + since(solving);
     if (failed == 0) {
       out.status = found.status;
       if (!out.solved()) out.reason = found.reason;
@@ -601,6 +601,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     offset = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
     from = exact.steps()[offset].stance;
   }
+  out.exact_solves = exact.hopsSolved();
   plan.computeTotals();
   return out;
 }
@@ -610,6 +611,9 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
                           StartSearch start_search, const std::string& objective_name, int starts,
                           const ProgressFn& progress) {
   PlanResult best;
+  // The time of every attempt, not only the answer's.
+  double search_s = 0.0, exact_s = 0.0;
+  std::size_t solves = 0;
   int tried = 0;
   for (; tried < std::max(starts, 1); ++tried) {
     const StartStance start = findStartStance(s, sites, start_search);
@@ -624,6 +628,9 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
     }
     PlanResult r = planClimb(s, sites, costs, start.sites, goal, options, objective_name,
                              kMaxRepairs, progress);
+    search_s += r.search_s.value_or(0.0);
+    exact_s += r.exact_s.value_or(0.0);
+    solves += r.exact_solves;
     const bool higher = tried == 0 || (r.no_route && best.no_route &&
                                        r.no_route->highest_m > best.no_route->highest_m + 1e-9);
     if (r.status != PlanStatus::no_route || higher) best = std::move(r);
@@ -638,6 +645,9 @@ PlanResult planFromStarts(const Scenario& s, const SiteSource& sites, const HopC
   if (best.status == PlanStatus::no_route && tried > 1) {
     best.reason += " (the highest of " + std::to_string(tried) + " start places tried)";
   }
+  best.search_s = search_s;
+  best.exact_s = exact_s;
+  best.exact_solves = solves;
   return best;
 }
 

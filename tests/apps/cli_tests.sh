@@ -562,6 +562,9 @@ check "tradestudy overlap count message" has "'--overlap-count' is only read wit
 # The planners on OMPL: our stance search, OMPL's control planners, the objectives.
 check "plan stance-search json" run 0 plan --planner stance-search --goal-height 2 --json
 check "plan stance-search solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['status']=='solved' and d['planner']=='stance-search' and d['totals']['height_climbed_m']>=2"
+check "plan stance-search says where the time went" python3 -c "import json; d=json.load(open('$tmp/out')); assert 0 < d['search_s'] and 0 < d['exact_hops_s'] and d['search_s'] + d['exact_hops_s'] <= d['wall_time_s'], d; assert d['exact_solves'] >= d['totals']['hops'] > 0, d"
+check "plan fixed-gait json" run 0 plan --planner fixed-gait --goal-height 1 --json
+check "plan fixed-gait has no search times" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['search_s'] is None and d['exact_hops_s'] is None and d['exact_solves'] is None, d"
 check "plan rrt (OMPL) json" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --json
 check "plan rrt solved" python3 -c "import json; d=json.load(open('$tmp/out')); assert d['succeeded'] and d['planner']=='rrt'"
 check "plan rrt seeded" run 0 plan --planner rrt --goal-height 1 --time-limit 20 --seed 3 --out "$tmp/rrt-a.json"

@@ -131,10 +131,12 @@ struct PlanResult {
   /// Hops the search planned round: no exact solve made them, or flown they took a tether of
   /// their robot taut (ClimbRules::flown_slack).
   int repairs{0};
-  /// Where the planning time went [s]: the stance searches (one, and one per repair), and the
-  /// hops solved exactly with their flown paths checked (re-solves after a repair included).
-  double search_s{0.0};
-  double exact_s{0.0};
+  /// Where the planning time went [s], for a plan made by searches (planClimb; none for the
+  /// fixed gait): the stance searches, and the hops solved exactly with their flown paths
+  /// checked, repairs' re-solves included; and how many exact solves that was.
+  std::optional<double> search_s;
+  std::optional<double> exact_s;
+  std::size_t exact_solves{0};
   /// When status is no_route (or time_limit): how far the search got, and what stopped it.
   std::optional<NoRoute> no_route;
   [[nodiscard]] bool solved() const { return status == PlanStatus::solved; }

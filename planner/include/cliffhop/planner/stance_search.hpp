@@ -162,7 +162,8 @@ inline constexpr int kStartsTried = 3;
 /// pocket of the rock, its arcs blocked all round, says nothing of the wall a few metres
 /// along). The answer is the first plan that reaches the goal or stops for another reason (the
 /// time limit, hops that cannot be solved), else the attempt that climbed highest;
-/// invalid_start when no start stance stands.
+/// invalid_start when no start stance stands. Its search and exact-solve times and solves
+/// count every attempt.
 [[nodiscard]] PlanResult planFromStarts(const Scenario& scenario, const SiteSource& sites,
                                         const HopCostModel& costs, const ClimbGoal& goal,
                                         const SearchOptions& options, StartSearch start_search,
