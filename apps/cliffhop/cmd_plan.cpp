@@ -303,9 +303,11 @@ void addPlanOptions(CLI::App& sub, PlanOptions& o) {
                  "weighted, e.g. --weights 1,0.001,0.01")
       ->delimiter(',')
       ->expected(3);
-  sub.add_option("--time-limit", o.time_limit,
-                 "stop the search after this long [s] (default: none for stance-search, 10 s "
-                 "for OMPL's planners)");
+  sub.add_option(
+      "--time-limit", o.time_limit,
+      "stop the search after this long [s]; for stance-search, which solves each segment's "
+      "hops as it goes, the hops' solves count (default: none for stance-search, 10 s "
+      "for OMPL's planners)");
   sub.add_option("--horizon", o.horizon,
                  "stance-search: progress each committed segment makes [m]; 0 searches the "
                  "whole climb at once")

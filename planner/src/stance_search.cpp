@@ -478,10 +478,9 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   auto since = [](SteadyClock::time_point t) {
     return std::chrono::duration<double>(SteadyClock::now() - t).count();
   };
-  // The hops to ban for a step that failed (index \p failed of the steps solved): its robot's
-  // hop, and when its flown path took a tether taut, the landings beside it from the same site
-  // (flown the same way, they take the same tether taut: ban them too, rather than find them
-  // one repair at a time).
+  // The hops to ban for the step \p at of \p path that failed: its robot's hop, and when its flown
+  // path took a tether taut, the landings beside it from the same site (flown the same way, they
+  // take the same tether taut: ban them too, rather than find them one repair at a time).
   auto bansFor = [&](const std::vector<SearchStep>& path, std::size_t at, const HopFailure& why) {
     const auto r = static_cast<std::size_t>(why.robot);
     const std::uint32_t hop_from = path[at - 1].stance[r];
@@ -530,14 +529,13 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     };
     ProgressFn searching;
     if (progress) {
-      // The search measures from where it starts: after a repair, from the stance it backed to.
-      const std::string label =
-          out.repairs == 0
-              ? "search: "
-              : "search again after " + std::to_string(out.repairs) + " unsolvable hops: ";
-      searching = [&progress, &exact, label](double f, const std::string& what) {
-        progress(f,
-                 label + what + ", " + std::to_string(exact.hopsSolved()) + " hops solved exactly");
+      // The search measures from where it starts: after a new search, from the stance it
+      // backed to.
+      searching = [&progress, &exact, &out](double f, const std::string& what) {
+        std::string said =
+            "search: " + what + ", " + std::to_string(exact.hopsSolved()) + " hops solved exactly";
+        if (out.repairs > 0) said += ", " + std::to_string(out.repairs) + " planned round";
+        progress(f, said);
       };
     }
     const SearchResult found =

@@ -31,7 +31,9 @@ struct SearchOptions {
   /// The planner: "stance-search" (ours, weighted A* in receding-horizon segments) or one of
   /// OMPL's control planners "rrt", "kpiece", "sst", "est", "pdst" (ompl/climb_setup.hpp).
   std::string planner{"stance-search"};
-  double time_limit{0.0};  ///< give up after this long [s]; 0: 1e6 s for stance-search, 10 s else
+  /// Give up after this long [s]; 0: 1e6 s for stance-search, 10 s else. A PathCheck's time
+  /// (the hops planClimb solves as segments are committed) counts.
+  double time_limit{0.0};
   double heuristic_weight{3.0};  ///< w of weighted A*: a segment costs at most w times the best
   double horizon{4.0};           ///< progress per committed segment [m]; 0: all at once
   std::size_t max_expansions{20000};  ///< stances a segment may expand before it gives up
