@@ -55,6 +55,13 @@ LandingGuidance::LandingGuidance(const RobotModel& model, const std::vector<Thru
       const Eigen::Vector3d T = thrustAt(k, t);
       return D{vv, T / mm + g.acceleration(pp), -T.norm() * flow};
     };
+    // Where the thrust jumps (a burn's end, a braking burn's start), the last sample holds the
+    // acceleration of the interval before: the interval's own starts it again, else the
+    // velocity's Hermite over its first substep bends with the burn it follows (on Phobos,
+    // 0.015 m/s just after a 25 ms burn: a 0.35 m miss the coast guidance acted on).
+    if (const Eigen::Vector3d a0 = f(ta, p, v, m).dv; (a0 - samples_.back().a).norm() > 1e-12) {
+      samples_.push_back({ta, p, v, a0});
+    }
     for (int i = 0; i < o_.substeps; ++i) {
       const double t = ta + i * h;
       const D k1 = f(t, p, v, m);

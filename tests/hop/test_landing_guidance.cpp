@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cliffhop/dynamics/body.hpp"
+#include "cliffhop/dynamics/gravity.hpp"
 #include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/hop/hop_replay.hpp"
 #include "hop_test_support.hpp"
@@ -45,6 +47,11 @@ TEST(LandingGuidance, TheNominalTrajectoryIsTheRocketsOwn) {
   EXPECT_NEAR(g.position(tf).z() - req.start_W.z(),
               zb + vb * (tf - tb) - 0.5 * g0 * (tf - tb) * (tf - tb), 1e-9);
   EXPECT_NEAR(g.position(tf).x(), req.start_W.x(), 1e-12);
+  // Just after the burn, the coast's parabola, not a curve bent by the burn before it.
+  const double tc = tb + 0.05;
+  EXPECT_NEAR(g.velocity(tc).z(), vb - g0 * (tc - tb), 1e-9);
+  EXPECT_NEAR(g.position(tc).z() - req.start_W.z(),
+              zb + vb * (tc - tb) - 0.5 * g0 * (tc - tb) * (tc - tb), 1e-9);
 }
 
 TEST(LandingGuidance, OnTheNominalTheMissIsTheProfilesOwn) {
@@ -92,6 +99,26 @@ TEST(LandingGuidance, AGripOffItsSiteStillLandsOnTheTarget) {
       EXPECT_GT(guided.propellant, sol.propellant);
     }
   }
+}
+
+TEST(LandingGuidance, AHopOnPhobosLandsOnItsTargetGuidedAsOpenLoop) {
+  // Phobos' inverse-square gravity: a 25 ms burn, then 23 s of coast. The guided flight lands
+  // where the open-loop one does, on the target, without a push in the coast that the nominal
+  // trajectory's error just after the burn would call for.
+  HopRequest req = marsHop({0.3, 0.15, 1.5});
+  req.gravity = dynamics::GravityField::of(*dynamics::findBody("phobos"));
+  const HopSolution sol = optimizeHop(req);
+  ASSERT_EQ(sol.status, HopStatus::kOptimal);
+  ASSERT_GT(sol.flight_time, 20.0);
+  ReplayOptions o;
+  o.sample_interval = 0.0;
+  const HopReplay open = replayHop(sol, req, o);
+  o.guided = true;
+  const HopReplay guided = replayHop(sol, req, o);
+  ASSERT_TRUE(open.ok && guided.ok);
+  EXPECT_LT(open.landing_error, 1e-3);
+  EXPECT_LT(guided.landing_error, 1e-3);
+  EXPECT_NEAR(guided.propellant, sol.propellant, 1e-6);  // nothing to correct
 }
 
 }  // namespace
