@@ -205,6 +205,11 @@ int main(int argc, char** argv) {
       const Run r = run(s, goal, k);
       planned += r.planned;
       validated += r.validated;
+      // Progress on stderr: a cliff takes up to a minute or two, the table comes at the end
+      // with --json.
+      std::fprintf(stderr, "climb_cliff: seed %d of %d-%d: %s, %s (%.1f s)\n", k, seed, seed_last,
+                   r.planned ? "planned" : "not planned",
+                   r.validated ? "validated" : "not validated", r.total.wall_s);
       if (json) {
         runs.push_back(toJson(r, goal));
         continue;
