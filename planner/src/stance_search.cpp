@@ -497,7 +497,27 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     return keys;
   };
   std::string last_why;  // why the last hop planned round failed
-  bool gave_up = false;  // max_repairs hops failed and another did
+  // A step of \p path (index \p at) whose hops failed, in a search's check or after it: a
+  // repair, its hops banned and the search backed up a few stances (the stance just before may
+  // have no other way on), or after max_repairs, stop.
+  auto refuse = [&](const std::vector<SearchStep>& path, std::size_t at, const HopFailure& why) {
+    PathVerdict v;
+    v.refused = at;
+    last_why = why.why;
+    if (out.repairs >= max_repairs) {
+      v.stop = true;
+      return v;
+    }
+    ++out.repairs;
+    v.ban = bansFor(path, at, why);
+    v.resume = at - 1 - std::min<std::size_t>(at - 1, kRepairBackup);
+    return v;
+  };
+  auto giveUp = [&] {
+    out.status = PlanStatus::unsolved_hops;
+    out.reason =
+        std::to_string(out.repairs) + " hops could not be solved exactly; the last: " + last_why;
+  };
   // The step of the steps solved that each search starts from.
   std::size_t offset = 0;
   std::vector<std::uint32_t> from = start;
@@ -510,20 +530,7 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
       const auto t = SteadyClock::now();
       HopFailure why;
       const std::size_t failed = exact.follow(path, offset, why);
-      PathVerdict v;
-      if (failed > 0) {
-        const std::size_t at = failed - offset;
-        last_why = why.why;
-        v.refused = at;
-        if (out.repairs >= max_repairs) {
-          gave_up = true;
-          v.stop = true;
-        } else {
-          ++out.repairs;
-          v.ban = bansFor(path, at, why);
-          v.resume = at - 1 - std::min<std::size_t>(at - 1, kRepairBackup);
-        }
-      }
+      PathVerdict v = failed > 0 ? refuse(path, failed - offset, why) : PathVerdict{};
       checking_s += since(t);
       return v;
     };
@@ -543,10 +550,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
     out.exact_s = out.exact_s.value_or(0.0) + checking_s;
     out.search_s = out.search_s.value_or(0.0) + std::max(0.0, found.seconds - checking_s);
     top_z = std::max(top_z, found.top_z);
-    if (gave_up) {
-      out.status = PlanStatus::unsolved_hops;
-      out.reason =
-          std::to_string(out.repairs) + " hops could not be solved exactly; the last: " + last_why;
+    if (found.stopped_by_check) {
+      giveUp();
       break;
     }
     // The hops of the path that no check saw: a planner that does not commit segments, or a
@@ -586,16 +591,12 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
       }
       break;
     }
-    if (out.repairs >= max_repairs) {
-      out.status = PlanStatus::unsolved_hops;
-      out.reason =
-          std::to_string(out.repairs) + " hops could not be solved exactly; the last: " + why.why;
+    if (refuse(found.path, failed - offset, why).stop) {
+      giveUp();
       break;
     }
-    // Ban the hop and search again from a few steps before it (the stance just before may have
-    // no other way on); the steps solved since are dropped when the new path leaves them.
-    ++out.repairs;
-    bansFor(found.path, failed - offset, why);
+    // Search again from a few steps before it, counted over the steps solved: a new search may
+    // back up past its own start. The steps solved since are dropped when its path leaves them.
     offset = failed - 1 - std::min<std::size_t>(failed - 1, kRepairBackup);
     from = exact.steps()[offset].stance;
   }

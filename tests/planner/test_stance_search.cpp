@@ -493,22 +493,32 @@ double flownSpan(const Scenario& s, const SiteSource& sites, const Plan& plan, s
   return taut ? taut->span : 0.0;
 }
 
+// Three robots in a chain of tethers on the flat wall, laid out at its foot.
+struct ChainOfThree {
+  Scenario scenario = [] {
+    Scenario s = defaultScenario();
+    s.tethers.topology = formation::TetherTopology::kChain;
+    s.formation.robots = 3;
+    s.formation.positions.clear();
+    s.resolve();
+    return s;
+  }();
+  FlatWallSites sites{-0.5, 4.0, -0.2, 8.0, 0.05, formation::GripCapacity::isotropic(45.0, 0.1)};
+  std::string why;
+  std::vector<std::uint32_t> start = layoutStance(scenario, sites, 0.05, why);
+};
+
 TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   // Three robots in a chain on the flat wall. The search keeps each flying robot's tether
   // within its rest length along the chord of the hop, and lands some robots with a tether at
   // its rest length: flown, the hop's arc comes into the site past the chord and takes the
   // tether taut by millimetres. Checked along the flown paths (the default), those hops are
   // planned round, and every hop of the plan is flown with its tethers slack.
-  Scenario s = defaultScenario();
-  s.tethers.topology = formation::TetherTopology::kChain;
-  s.formation.robots = 3;
-  s.formation.positions.clear();
-  s.resolve();
-  const FlatWallSites sites(-0.5, 4.0, -0.2, 8.0, 0.05,
-                            formation::GripCapacity::isotropic(45.0, 0.1));
-  std::string why;
-  const std::vector<std::uint32_t> start = layoutStance(s, sites, 0.05, why);
-  ASSERT_EQ(start.size(), 3u) << why;
+  const ChainOfThree c;
+  ASSERT_EQ(c.start.size(), 3u) << c.why;
+  const Scenario& s = c.scenario;
+  const FlatWallSites& sites = c.sites;
+  const std::vector<std::uint32_t>& start = c.start;
   const double rest = s.tethers.rest_length;
   SearchOptions unchecked;
   unchecked.rules.flown_slack = -1.0;
@@ -529,6 +539,26 @@ TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
     EXPECT_LE(flownSpan(s, sites, checked.plan, h), rest) << "hop " << h + 1;
   }
   EXPECT_GE(checked.plan.totals.height_climbed, 4.0);
+}
+
+TEST(StanceSearch, AClimbWithNoRepairsLeftStopsBeforeTheHopItCannotFly) {
+  // The chain of three on the flat wall needs hops planned round (above); allowed none, the
+  // climb stops at the first refused hop and says why, its plan the hops before it, each
+  // flown with its tethers slack.
+  const ChainOfThree c;
+  ASSERT_EQ(c.start.size(), 3u) << c.why;
+  const PlanResult r =
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, SearchOptions{}, "propellant", 0);
+  EXPECT_EQ(r.status, PlanStatus::unsolved_hops);
+  EXPECT_EQ(r.repairs, 0);
+  EXPECT_THAT(r.reason, HasSubstr("0 hops could not be solved exactly; the last: "));
+  EXPECT_THAT(r.reason, HasSubstr(std::string(kTautInFlight)));
+  double worst = 0.0;
+  for (std::size_t h = 0; h < r.plan.hops.size(); ++h) {
+    worst = std::max(worst, flownSpan(c.scenario, c.sites, r.plan, h));
+  }
+  EXPECT_LE(worst, c.scenario.tethers.rest_length);
+  EXPECT_LT(r.plan.totals.height_climbed, 4.0);
 }
 
 TEST(StanceSearch, TimeObjectiveIsFasterThanPropellantObjective) {
