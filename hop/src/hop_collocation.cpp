@@ -155,6 +155,11 @@ void HopCollocation::layout(const HopMesh& mesh) {
     n_clearance_ = n_nodes_ - 2;
     row += n_clearance_;
   }
+  if (!req_.reach.empty()) {
+    row_reach_ = row;
+    n_reach_ = (n_nodes_ - 2) * static_cast<int>(req_.reach.size());
+    row += n_reach_;
+  }
   n_cons_ = row;
 }
 
@@ -243,6 +248,12 @@ void HopCollocation::bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::Vec
   for (int j = 0; j < n_clearance_; ++j) {
     gl(row_clearance_ + j) = 0.0;
     gu(row_clearance_ + j) = kInf;
+  }
+  // Reach rows: |p - anchor|^2 / L^2 <= (length / L)^2.
+  for (int j = 0; j < n_reach_; ++j) {
+    const double len = req_.reach[static_cast<std::size_t>(j) % req_.reach.size()].length_m / L_;
+    gl(row_reach_ + j) = -kInf;
+    gu(row_reach_ + j) = len * len;
   }
 }
 
@@ -409,6 +420,14 @@ void HopCollocation::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) c
     const Eigen::Vector3d p = req_.start_W + L_ * x.segment<3>(stateVar(node));
     g(row_clearance_ + j) = ((*req_.terrain)(p, nullptr) - clearanceRequired(node)) / L_;
   }
+  for (int j = 0; j < n_reach_; ++j) g(row_reach_ + j) = reachOffset(x, j).squaredNorm();
+}
+
+Eigen::Vector3d HopCollocation::reachOffset(const Eigen::VectorXd& x, int row) const {
+  const std::size_t k = req_.reach.size();
+  const int node = 1 + row / static_cast<int>(k);
+  const TetherReach& t = req_.reach[static_cast<std::size_t>(row) % k];
+  return x.segment<3>(stateVar(node)) + (req_.start_W - t.anchor_W) / L_;
 }
 
 template <class E>
@@ -512,6 +531,11 @@ void HopCollocation::emitJacobian(const Eigen::VectorXd* xp, E& out) const {
     (void)(*req_.terrain)(p, &grad);
     for (int i = 0; i < 3; ++i) out.add(row_clearance_ + j, stateVar(node) + i, grad(i));
   }
+  for (int j = 0; j < n_reach_; ++j) {
+    const int node = 1 + j / static_cast<int>(req_.reach.size());
+    const Eigen::Vector3d d = reachOffset(x, j);
+    for (int i = 0; i < 3; ++i) out.add(row_reach_ + j, stateVar(node) + i, 2.0 * d(i));
+  }
 }
 
 template <class E>
@@ -577,7 +601,13 @@ void HopCollocation::emitHessian(const Eigen::VectorXd* xp, double /*obj_factor*
   }
   for (int i = 0; i < 3; ++i) out.add(f + 3 + i, f + 3 + i, wv[i]);
   // The clearance rows' curvature is left out (Gauss-Newton for the terrain term): terrain
-  // distance fields give gradients, not Hessians.
+  // distance fields give gradients, not Hessians. A reach row's is 2 I in its node's position.
+  for (int j = 0; j < n_reach_; ++j) {
+    const int node = 1 + j / static_cast<int>(req_.reach.size());
+    for (int i = 0; i < 3; ++i) {
+      out.add(stateVar(node) + i, stateVar(node) + i, 2.0 * lambda(row_reach_ + j));
+    }
+  }
 }
 
 std::vector<SparsityEntry> HopCollocation::jacobianStructure() const {

@@ -46,7 +46,8 @@ class Shooting {
     tb_max_ = (req.takeoffMass() - req.robot.dryMass()) / mdot_;
     const bool brake = opt.brake == Brake::kAlways;
     n_ = brake ? kWithBrake : kCoastOnly;
-    n_ineq_ = 2 + 4 + (brake ? 5 : 0) + opt.clearance_samples;
+    n_ineq_ =
+        2 + 4 + (brake ? 5 : 0) + opt.clearance_samples * (1 + static_cast<int>(req.reach.size()));
   }
 
   int numUnknowns() const { return n_; }
@@ -168,7 +169,8 @@ class Shooting {
       }
       ineq[k++] = z[0] + z[6] - tb_max_ / tau_;  // the propellant aboard
     }
-    // Clearance at evenly spread interior points of the arc, tapered margin as in collocation.
+    // Clearance and tethers at evenly spread interior points of the arc, tapered margin as in
+    // collocation.
     const int n = static_cast<int>(pts.size());
     for (int j = 0; j < opt_.clearance_samples; ++j) {
       const int idx = 1 + (j * (n - 2)) / std::max(1, opt_.clearance_samples - 1);
@@ -177,6 +179,9 @@ class Shooting {
       const double required = req_.limits.clearanceRequired(s, req_.robot.radius());
       const double dist = req_.terrain ? (*req_.terrain)(p.p, nullptr) : p.p.y();
       ineq[k++] = (required - dist) / L_;
+      for (const TetherReach& t : req_.reach) {
+        ineq[k++] = ((p.p - t.anchor_W).squaredNorm() - t.length_m * t.length_m) / (L_ * L_);
+      }
     }
   }
 

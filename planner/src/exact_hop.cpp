@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 
+#include "cliffhop/core/enclosing_ball.hpp"
 #include "cliffhop/core/format.hpp"
 #include "cliffhop/hop/hop_optimizer.hpp"
 #include "cliffhop/hop/hop_replay.hpp"
@@ -70,12 +71,20 @@ hop::HopRequest scenarioHop(const Scenario& s, const Eigen::Vector3d& start_W,
 std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sites, int robot,
                                         std::uint32_t from, std::uint32_t to, double mass,
                                         double start_time, std::string& why, HopRefusal* refusal,
-                                        std::vector<Eigen::Vector3d>* flown_path) {
+                                        std::vector<Eigen::Vector3d>* flown_path,
+                                        std::span<const hop::TetherReach> reach) {
   if (refusal) *refusal = HopRefusal::none;
   if (flown_path) flown_path->clear();
   const double r = s.robot.radius();
   hop::HopRequest req = scenarioHop(s, sites.robotCentre(from, r), sites.robotCentre(to, r), mass);
   req.terrain = sites.clearance();
+  req.reach.assign(reach.begin(), reach.end());
+  for (hop::TetherReach& t : req.reach) {
+    // Ends already beyond the margin (kReachMargin) stay where they are: the flown path's check
+    // decides on them.
+    t.length_m = std::max(
+        {t.length_m, (req.start_W - t.anchor_W).norm(), (req.target_W - t.anchor_W).norm()});
+  }
   // A hop that Ipopt has not solved in kExactHopIpoptIterations is one it stalls on (about rough
   // rock); the shooting below then answers in milliseconds.
   hop::HopSolution hop = hop::optimizeHop(req, exactHopOptions());
@@ -84,7 +93,17 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
     // clearance rows): the second optimiser, shooting (coast-only, then with a braking burn),
     // from its own guess.
     hop::HopSolution shot = hop::optimizeHopShooting(req);
-    if (shot.status == hop::HopStatus::kOptimal) hop = std::move(shot);
+    if (shot.status == hop::HopStatus::kOptimal) {
+      hop = std::move(shot);
+    } else if (hop.status == hop::HopStatus::kNotConverged) {
+      // Neither has it: Ipopt again, for as long as the slowest hops that converge take.
+      hop::HopOptimizerOptions patient = exactHopOptions();
+      patient.ipopt.max_iterations = kPatientHopIpoptIterations;
+      hop::HopSolution again = hop::optimizeHop(req, patient);
+      again.iterations += hop.iterations;
+      again.solve_time_s += hop.solve_time_s;
+      hop = std::move(again);
+    }
   }
   const Eigen::Vector3d& p = sites.site(to).position;
   if (hop.status != hop::HopStatus::kOptimal) {
@@ -130,6 +149,33 @@ std::optional<PlannedHop> solveExactHop(const Scenario& s, const SiteSource& sit
     if (path.ok) *flown_path = resample(path.samples);
   }
   return ph;
+}
+
+std::vector<hop::TetherReach> tethersHeldSlack(const formation::TetherParams& tethers,
+                                               std::span<const Eigen::Vector3d> centres,
+                                               std::span<const int> movers, int robot,
+                                               double reach) {
+  const auto moving = [&](int r) {
+    return std::find(movers.begin(), movers.end(), r) != movers.end();
+  };
+  const int node = robot + 1;
+  bool hub = false;
+  std::vector<hop::TetherReach> out;
+  std::vector<Eigen::Vector3d> hub_tied;
+  for (const std::array<int, 2>& e :
+       formation::resolveTetherEdges(tethers, static_cast<int>(centres.size()))) {
+    const int lo = std::min(e[0], e[1]), hi = std::max(e[0], e[1]);
+    if (lo == 0) {
+      if (hi == node) hub = true;
+      if (!moving(hi - 1)) hub_tied.push_back(centres[static_cast<std::size_t>(hi - 1)]);
+      continue;
+    }
+    const int other = lo == node ? hi : (hi == node ? lo : 0);
+    if (other == 0 || moving(other - 1)) continue;
+    out.push_back({centres[static_cast<std::size_t>(other - 1)], reach});
+  }
+  if (hub && !hub_tied.empty()) out.push_back({enclosingBall(hub_tied).centre, reach});
+  return out;
 }
 
 std::optional<TautFlight> tautAlongFlights(const formation::TetherParams& tethers,

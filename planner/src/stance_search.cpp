@@ -273,12 +273,15 @@ struct HopFailure {
 class ExactPath {
  public:
   // \p flown_reach [m]: a step whose robots, flying their exact hops, take a tether of theirs
-  // beyond it fails too (negative: not checked).
-  ExactPath(const Scenario& s, const SiteSource& sites, Plan& plan, double flown_reach)
+  // beyond it fails too (negative: not checked); with \p hold_slack the optimisers keep the
+  // robots within it (ClimbRules::hold_tethers_slack).
+  ExactPath(const Scenario& s, const SiteSource& sites, Plan& plan, double flown_reach,
+            bool hold_slack)
       : s_(s),
         sites_(sites),
         plan_(plan),
         flown_reach_(flown_reach),
+        hold_slack_(hold_slack && flown_reach >= 0.0),
         mass_(plan.start_sites.size(), s.robot.mass) {}
 
   // Make the plan's hops those of \p path, whose first stance is the step \p offset of the
@@ -343,13 +346,22 @@ class ExactPath {
     double longest = 0.0;
     std::vector<PlannedHop> hops;
     std::vector<std::vector<Eigen::Vector3d>> flown(step.robots.size());
+    std::vector<Eigen::Vector3d> centres;
+    for (std::uint32_t site : prev.stance) {
+      centres.push_back(sites_.robotCentre(site, s_.robot.radius()));
+    }
     for (std::size_t j = 0; j < step.robots.size(); ++j) {
       const int robot = step.robots[j];
       const auto r = static_cast<std::size_t>(robot);
       ++hops_solved_;
+      // The optimisers keep the tethers slack that the flown path is checked for below.
+      const std::vector<hop::TetherReach> reach =
+          hold_slack_ ? tethersHeldSlack(s_.tethers, centres, step.robots, robot,
+                                         flown_reach_ - kReachMargin)
+                      : std::vector<hop::TetherReach>{};
       std::optional<PlannedHop> hop =
           solveExactHop(s_, sites_, robot, prev.stance[r], step.stance[r], mass_[r], clock_,
-                        failed.why, nullptr, flown_reach_ >= 0.0 ? &flown[j] : nullptr);
+                        failed.why, nullptr, flown_reach_ >= 0.0 ? &flown[j] : nullptr, reach);
       if (!hop) {
         failed.robot = robot;
         failed.flown_taut = false;
@@ -361,10 +373,6 @@ class ExactPath {
     }
     if (flown_reach_ >= 0.0) {
       // The search kept the tethers slack along the chords; the robots fly their own paths.
-      std::vector<Eigen::Vector3d> centres;
-      for (std::uint32_t site : prev.stance) {
-        centres.push_back(sites_.robotCentre(site, s_.robot.radius()));
-      }
       if (const auto taut = tautAlongFlights(s_.tethers, std::move(centres), step.robots, flown,
                                              kFlownPathInterval, flown_reach_)) {
         failed.robot = taut->robot;
@@ -391,6 +399,7 @@ class ExactPath {
   const SiteSource& sites_;
   Plan& plan_;
   double flown_reach_;
+  bool hold_slack_;
   std::vector<double> mass_;
   double clock_{0.0};
   std::vector<SearchStep> steps_;
@@ -424,7 +433,7 @@ PlanResult planFromSearch(const Scenario& s, const SiteSource& sites, const Sear
     return out;
   }
   startPlan(s, sites, search.path.front().stance, plan);
-  ExactPath exact(s, sites, plan, -1.0);
+  ExactPath exact(s, sites, plan, -1.0, false);
   HopFailure why;
   const std::size_t failed = exact.follow(search.path, 0, why);
   plan.computeTotals();
@@ -473,7 +482,8 @@ PlanResult planClimb(const Scenario& s, const SiteSource& sites, const HopCostMo
   ExactPath exact(s, sites, plan,
                   o.rules.flight_slack >= 0.0 && o.rules.flown_slack >= 0.0
                       ? s.tethers.rest_length + o.rules.flight_slack + o.rules.flown_slack
-                      : -1.0);
+                      : -1.0,
+                  o.rules.hold_tethers_slack);
   using SteadyClock = std::chrono::steady_clock;
   auto since = [](SteadyClock::time_point t) {
     return std::chrono::duration<double>(SteadyClock::now() - t).count();

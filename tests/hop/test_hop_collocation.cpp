@@ -129,6 +129,18 @@ TEST(HopCollocation, DerivativesWithTerrainClearance) {
   checkDerivatives(r, HopMesh{}, HopCollocation(flat, HopMesh{}).numConstraints());
 }
 
+TEST(HopCollocation, DerivativesWithTethersHeldSlack) {
+  // Two tethers, on a braking mesh: the reach rows' gradients and curvature are exact.
+  HopRequest r = marsHop({1.0, 0.15, 0.5});
+  r.reach.push_back({Eigen::Vector3d(0.5, 0.15, -0.8), 1.2});
+  r.reach.push_back({Eigen::Vector3d(-0.4, 0.3, 0.6), 1.6});
+  checkDerivatives(r, HopMesh{4, 3, 2});
+  const HopCollocation free(marsHop({1.0, 0.15, 0.5}), HopMesh{4, 3, 2});
+  const HopCollocation held(r, HopMesh{4, 3, 2});
+  // A row per interior node and tether.
+  EXPECT_EQ(held.numConstraints() - free.numConstraints(), 2 * (4 + 3 + 2 + 1 - 2));
+}
+
 TEST(HopCollocation, GuessMeetsTheEndsAndBounds) {
   const HopCollocation nlp(marsHop({0.0, 0.15, 1.27}), HopMesh{});
   const int n = nlp.numVariables(), m = nlp.numConstraints();

@@ -67,6 +67,51 @@ TEST(TautAlongFlights, ARobotTiedToTheHubMustFitInTheHubsBallWithTheOthers) {
   EXPECT_NEAR(taut->time, 0.1, 1e-12);
 }
 
+TEST(TethersHeldSlack, AChainHoldsAFlyingRobotByItsGrippingNeighboursOnly) {
+  // A chain of three: robot 2 flies between robots 1 and 3, both gripping.
+  const auto chain = tethers(formation::TetherTopology::kChain);
+  const std::vector<V> centres{V(-1, 0, 0), V(0, 0, 0.5), V(1, 0, 0)};
+  const std::vector<hop::TetherReach> middle =
+      tethersHeldSlack(chain, centres, std::vector<int>{1}, 1, 1.4);
+  ASSERT_EQ(middle.size(), 2u);
+  EXPECT_EQ(middle[0].anchor_W, centres[0]);
+  EXPECT_EQ(middle[1].anchor_W, centres[2]);
+  EXPECT_EQ(middle[0].length_m, 1.4);
+  // Robot 1 hops with robot 2: robot 2 holds nothing it can count on, robot 3 holds robot 2.
+  const std::vector<int> both{0, 1};
+  EXPECT_TRUE(tethersHeldSlack(chain, centres, both, 0, 1.4).empty());
+  const std::vector<hop::TetherReach> second = tethersHeldSlack(chain, centres, both, 1, 1.4);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].anchor_W, centres[2]);
+}
+
+TEST(TethersHeldSlack, AStarHoldsAFlyingRobotByTheHubsBallAndWithinItTheFlightIsSlack) {
+  // Four robots in a star, robot 4 flying: the hub can stay at the centre of the smallest ball
+  // round robots 1-3. Every place within reach of it is one tautAlongFlights lets robot 4 be.
+  const auto star = tethers(formation::TetherTopology::kStar);
+  const std::vector<V> centres{V(0, 0, 0), V(1.5, 0, 0), V(0, 0, 1.5), V(1.5, 0, 1.5)};
+  const std::vector<int> movers{3};
+  const std::vector<hop::TetherReach> held = tethersHeldSlack(star, centres, movers, 3, 1.4);
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_NEAR((held[0].anchor_W - V(0.75, 0, 0.75)).norm(), 0.0, 1e-9);
+  std::srand(3);
+  int inside = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const V p = held[0].anchor_W + 1.6 * V::Random();
+    const bool within = (p - held[0].anchor_W).norm() <= held[0].length_m;
+    const std::vector<std::vector<V>> path{{centres[3], p}};
+    if (within) {
+      ++inside;
+      EXPECT_FALSE(tautAlongFlights(star, centres, movers, path, 0.1, 1.4)) << p.transpose();
+    }
+  }
+  EXPECT_GT(inside, 500);
+  // Robot 4 alone on the hub: no gripping robot holds it.
+  const std::vector<V> two{V(0, 0, 0), V(1, 0, 0)};
+  const auto pair = tethers(formation::TetherTopology::kStar);
+  EXPECT_EQ(tethersHeldSlack(pair, two, std::vector<int>{0, 1}, 0, 1.4).size(), 0u);
+}
+
 TEST(TautAlongFlights, RobotsFlyingTogetherAreTakenWhereEachIsAtTheSameTime) {
   // Two robots in a chain both fly, apart. Each alone, the other where it took off, keeps the
   // tether slack (1.3 m and 0.8 m); together they are 1.6 m apart after 0.2 s. A path that has

@@ -469,8 +469,10 @@ TEST(StanceSearch, ABannedHopIsNeverTakenAndPlanClimbSolvesEveryHop) {
 }
 
 // The length robot r's tethers need at most, flying hop \p h of \p plan from the stance it
-// leaves (the plan's hops before it), to stay slack [m].
-double flownSpan(const Scenario& s, const SiteSource& sites, const Plan& plan, std::size_t h) {
+// leaves (the plan's hops before it), to stay slack [m]; solved as planClimb solves it, with its
+// tethers held slack (ClimbRules::hold_tethers_slack) or not.
+double flownSpan(const Scenario& s, const SiteSource& sites, const Plan& plan, std::size_t h,
+                 bool held = false) {
   std::vector<std::uint32_t> stance;
   for (long site : plan.start_sites) stance.push_back(static_cast<std::uint32_t>(site));
   for (std::size_t k = 0; k < h; ++k) {
@@ -479,15 +481,19 @@ double flownSpan(const Scenario& s, const SiteSource& sites, const Plan& plan, s
   }
   const PlannedHop& hop = plan.hops[h];
   const int r = hop.robot - 1;
+  std::vector<Eigen::Vector3d> centres;
+  for (std::uint32_t site : stance) centres.push_back(sites.robotCentre(site, s.robot.radius()));
+  const std::vector<int> movers{r};
+  const std::vector<hop::TetherReach> reach =
+      held ? tethersHeldSlack(s.tethers, centres, movers, r, s.tethers.rest_length - kReachMargin)
+           : std::vector<hop::TetherReach>{};
   std::string why;
   std::vector<Eigen::Vector3d> path;
   const auto again = solveExactHop(s, sites, r, stance[static_cast<std::size_t>(r)],
                                    static_cast<std::uint32_t>(hop.to_site), hop.mass_before, 0.0,
-                                   why, nullptr, &path);
+                                   why, nullptr, &path, reach);
   EXPECT_TRUE(again) << why;
-  std::vector<Eigen::Vector3d> centres;
-  for (std::uint32_t site : stance) centres.push_back(sites.robotCentre(site, s.robot.radius()));
-  const std::vector<int> movers{r};
+  EXPECT_NEAR(again->propellant, hop.propellant, 1e-12) << "not the plan's hop";
   const std::vector<std::vector<Eigen::Vector3d>> paths{path};
   const auto taut = tautAlongFlights(s.tethers, centres, movers, paths, kFlownPathInterval, 0.0);
   return taut ? taut->span : 0.0;
@@ -511,9 +517,9 @@ struct ChainOfThree {
 TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   // Three robots in a chain on the flat wall. The search keeps each flying robot's tether
   // within its rest length along the chord of the hop, and lands some robots with a tether at
-  // its rest length: flown, the hop's arc comes into the site past the chord and takes the
-  // tether taut by millimetres. Checked along the flown paths (the default), those hops are
-  // planned round, and every hop of the plan is flown with its tethers slack.
+  // its rest length: flown free, the hop's arc comes into the site past the chord and takes the
+  // tether taut by millimetres. Checked along the flown paths, those hops are planned round,
+  // and every hop of the plan is flown with its tethers slack.
   const ChainOfThree c;
   ASSERT_EQ(c.start.size(), 3u) << c.why;
   const Scenario& s = c.scenario;
@@ -522,6 +528,8 @@ TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   const double rest = s.tethers.rest_length;
   SearchOptions unchecked;
   unchecked.rules.flown_slack = -1.0;
+  SearchOptions free;
+  free.rules.hold_tethers_slack = false;
   const PlanResult loose = planClimb(s, sites, marsTable(), start, 4.0, unchecked, "propellant");
   ASSERT_TRUE(loose.solved()) << loose.reason;
   EXPECT_EQ(loose.repairs, 0);
@@ -531,8 +539,7 @@ TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   }
   EXPECT_GT(loose_worst, rest);         // taut...
   EXPECT_LT(loose_worst, rest + 0.02);  // ...by less than 2 cm: flown as solved
-  const PlanResult checked =
-      planClimb(s, sites, marsTable(), start, 4.0, SearchOptions{}, "propellant");
+  const PlanResult checked = planClimb(s, sites, marsTable(), start, 4.0, free, "propellant");
   ASSERT_TRUE(checked.solved()) << checked.reason;
   EXPECT_GT(checked.repairs, 0);
   for (std::size_t h = 0; h < checked.plan.hops.size(); ++h) {
@@ -541,14 +548,40 @@ TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   EXPECT_GE(checked.plan.totals.height_climbed, 4.0);
 }
 
+TEST(StanceSearch, HopsSolvedWithTheirTethersHeldSlackNeedNoneOfTheRepairs) {
+  // The chain of three again, its hops solved with each flying robot held within reach of its
+  // gripping neighbours (the default): the hops that flown free took a tether taut are now made
+  // within reach, at some more propellant, and none is planned round.
+  const ChainOfThree c;
+  ASSERT_EQ(c.start.size(), 3u) << c.why;
+  SearchOptions free;
+  free.rules.hold_tethers_slack = false;
+  const PlanResult loose =
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, free, "propellant");
+  ASSERT_TRUE(loose.solved()) << loose.reason;
+  ASSERT_GT(loose.repairs, 0);
+  const PlanResult held =
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, SearchOptions{}, "propellant");
+  ASSERT_TRUE(held.solved()) << held.reason;
+  EXPECT_EQ(held.repairs, 0);
+  EXPECT_EQ(held.exact_solves, held.plan.hops.size());
+  for (std::size_t h = 0; h < held.plan.hops.size(); ++h) {
+    EXPECT_LE(flownSpan(c.scenario, c.sites, held.plan, h, true), c.scenario.tethers.rest_length)
+        << "hop " << h + 1;
+  }
+  EXPECT_GE(held.plan.totals.height_climbed, 4.0);
+}
+
 TEST(StanceSearch, AClimbWithNoRepairsLeftStopsBeforeTheHopItCannotFly) {
-  // The chain of three on the flat wall needs hops planned round (above); allowed none, the
-  // climb stops at the first refused hop and says why, its plan the hops before it, each
+  // The chain of three on the flat wall, flown free, needs hops planned round (above); allowed
+  // none, the climb stops at the first refused hop and says why, its plan the hops before it, each
   // flown with its tethers slack.
   const ChainOfThree c;
   ASSERT_EQ(c.start.size(), 3u) << c.why;
+  SearchOptions free;
+  free.rules.hold_tethers_slack = false;
   const PlanResult r =
-      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, SearchOptions{}, "propellant", 0);
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, free, "propellant", 0);
   EXPECT_EQ(r.status, PlanStatus::unsolved_hops);
   EXPECT_EQ(r.repairs, 0);
   EXPECT_THAT(r.reason, HasSubstr("0 hops could not be solved exactly; the last: "));

@@ -9,7 +9,8 @@
 /// Per node: position, velocity, mass. Per node of a powered phase: thrust magnitude sigma in
 /// [0, T_max] and the two angles of its direction, u = (cos b sin a, sin b, cos b cos a), whose
 /// rates the reaction wheels bound (a linear constraint per interval). A coast has no controls;
-/// in uniform gravity the trapezoidal rule is exact on it.
+/// in uniform gravity the trapezoidal rule is exact on it. Every interior node keeps its
+/// clearance from the terrain and its tethers slack (HopRequest::reach).
 ///
 /// The cost is the propellant in units of the initial guess's, of order one at the optimum. The
 /// guess (\ref initialGuess) is a full-thrust burn in one direction by the rocket equation and a
@@ -100,6 +101,8 @@ class HopCollocation final : public Nlp {
   [[nodiscard]] int stateVar(int node) const { return 7 * node; }
   [[nodiscard]] int controlVar(const Phase& p, int k) const { return p.controls + 3 * k; }
   [[nodiscard]] double clearanceRequired(int node) const;
+  // Nondimensional offset of reach row \p row's node from its tether's anchor.
+  [[nodiscard]] Eigen::Vector3d reachOffset(const Eigen::VectorXd& x, int row) const;
 
   HopRequest req_;
   std::vector<Phase> phases_;
@@ -109,8 +112,9 @@ class HopCollocation final : public Nlp {
   int row_defects_{0}, row_slew_{0}, row_speed_{0}, row_approach_{-1}, row_time_{0},
       row_clearance_{-1};
   int n_clearance_{0};
-  int row_gap_{0}, n_gaps_{0};  // slew of the thrust across a coast between two burns
-  int row_accel_{0};            // angular acceleration of the steering (wheel torque)
+  int row_reach_{-1}, n_reach_{0};  // tethers kept slack: interior nodes x HopRequest::reach
+  int row_gap_{0}, n_gaps_{0};      // slew of the thrust across a coast between two burns
+  int row_accel_{0};                // angular acceleration of the steering (wheel torque)
 
   // Scales and nondimensional constants.
   double L_{1.0}, tau_{1.0}, M_{1.0}, g_{1.0}, V_{1.0}, F_{1.0};

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -55,6 +56,16 @@ struct HopLimits {
   }
 };
 
+/// A tether that must stay slack through a hop: the robot's centre stays within \ref length_m
+/// of \ref anchor_W, the centre of a gripping robot it is tied to, or a point where the hub can
+/// stay tied to every gripping robot on its tethers. On a body of weak gravity the
+/// least-propellant hop over rough rock loops metres off its chord, for a minute or more; bound
+/// by its tethers it flies nearer the chord and pays for it in propellant.
+struct TetherReach {
+  Eigen::Vector3d anchor_W{Eigen::Vector3d::Zero()};  ///< the tether's far end [m]
+  double length_m{0.0};                               ///< how far the centre may go from it [m]
+};
+
 /// One hop from \ref start_W to \ref target_W (robot centres, wall frame: x along the wall,
 /// y out of it, z up). The robot is at rest at the start and must arrive past the apex of its
 /// arc (falling at HopLimits::descentSpeedMin() at least), since the spines engage only under a
@@ -69,6 +80,9 @@ struct HopRequest {
   /// Signed distance to the terrain, for the clearance of the arc; empty means a flat vertical
   /// wall, the plane y = 0.
   std::optional<SignedDistance> terrain{};
+  /// Tethers that must stay slack: at every interior node of the collocation and every
+  /// clearance sample of the shooting. Empty: the robot flies free.
+  std::vector<TetherReach> reach{};
 
   /// Take-off mass [kg].
   [[nodiscard]] double takeoffMass() const { return mass > 0.0 ? mass : robot.mass; }

@@ -106,6 +106,12 @@ struct ClimbRules {
   /// few newtons (400 N/m tethers: 15 N at a landing 4 cm past), which the stance checked at
   /// the site never sees. Negative, or flight_slack negative: the flown paths are not checked.
   double flown_slack{0.0};
+  /// Solve each hop with its tethers held slack along the way (tethersHeldSlack, to
+  /// kReachMargin inside the flown-path rule): the optimisers then find the hop within reach,
+  /// at some more propellant, that the rule would refuse when flown free. On Phobos the free
+  /// least-propellant hops over rough rock loop metres off their chords. false: the hops fly
+  /// free and the flown-path rule alone refuses them. Off when the flown paths are not checked.
+  bool hold_tethers_slack{true};
   /// A hop refused for its flown path (flown_slack) takes with it the landings within this of
   /// its site from the same site [m]: flown the same way, they take the same tether taut, and
   /// found one exact solve and one search at a time they cost a repair each. 0: the hop alone.
