@@ -1,9 +1,10 @@
 // Cliffs at the scale of real ones: a generated 100 m x 1000 m cliff (1.45 M grip sites) is
-// loaded and planned on, against the default 20 m x 300 m cliff for the same climb. Targets:
-// the big cliff loads in at most 1 s and 300 MB, and the same climb plans on it within 10 %
-// of its time on the default cliff. Each measurement runs in a process of its own (fork), so
-// its peak memory is its own (wait4's ru_maxrss), not the generator's. Not a Google Benchmark:
-// one run is a minute, most of it generating the big cliff (kept in --dir between runs).
+// loaded and planned on, against the default 20 m x 300 m cliff and against the big cliff's own
+// 20 m x 300 m corner (Terrain::window: the same rock, so the same climb). Targets: the big
+// cliff loads in at most 1 s and 300 MB, and the same climb plans on it within 10 % of its time
+// on 20 m x 300 m. Each measurement runs in a process of its own (fork), so its peak memory is
+// its own (wait4's ru_maxrss), not the generator's. Not a Google Benchmark: one run is a
+// minute, most of it generating the big cliff (kept in --dir between runs).
 //
 //   big_cliff [--dir DIR] [--width M] [--height M] [--goal M] [--runs N] [--json]
 #include <sys/resource.h>
@@ -38,7 +39,8 @@ struct Measured {
   double plan_s{0.0};  // ClimbPlanner construction and plan [s]
   int hops{0};
   int solved{0};
-  double peak_mb{0.0};  // the child's peak resident memory [MB]
+  double peak_mb{0.0};        // the child's peak resident memory [MB]
+  double propellant_kg{0.0};  // the plan's, every robot's summed [kg]
 };
 
 // Runs \p job in a child process; its peak memory from wait4.
@@ -125,6 +127,7 @@ Measured loadAndPlan(const fs::path& path, double goal) {
     m.plan_s = since(t0);
     m.hops = static_cast<int>(r.plan.hops.size());
     m.solved = r.solved() ? 1 : 0;
+    for (const planner::PlannedHop& h : r.plan.hops) m.propellant_kg += h.propellant;
     return m;
   });
 }
@@ -180,6 +183,17 @@ int main(int argc, char** argv) {
   const fs::path small_path = dir / "cliff-default.bt";
   ensureCliff(big_path, big);
   ensureCliff(small_path, TerrainSpec{});
+  // The big cliff's corner the size of the default cliff, where the formation starts.
+  const TerrainSpec corner_spec;
+  const fs::path corner_path = dir / ("cliff-" + tag + "-corner.bt");
+  if (!fs::exists(corner_path)) {
+    (void)inChild([&] {
+      Terrain::load(big_path)
+          .window(0.0, corner_spec.width_m, 0.0, corner_spec.height_m)
+          .save(corner_path);
+      return Measured{};
+    });
+  }
 
   // The best of a few runs of each: the machine is shared.
   const auto best = [&](auto measure) {
@@ -193,7 +207,9 @@ int main(int argc, char** argv) {
   const Measured load = best([&] { return loadOnly(big_path); });
   const Measured on_big = best([&] { return loadAndPlan(big_path, goal); });
   const Measured on_small = best([&] { return loadAndPlan(small_path, goal); });
+  const Measured on_corner = best([&] { return loadAndPlan(corner_path, goal); });
   const double ratio = on_big.plan_s / on_small.plan_s;
+  const double same_rock = on_big.plan_s / on_corner.plan_s;
 
   if (json) {
     nlohmann::ordered_json j;
@@ -212,8 +228,12 @@ int main(int argc, char** argv) {
     j["goal_m"] = goal;
     j["on_big"] = climb(on_big);
     j["on_default"] = climb(on_small);
+    j["on_corner"] = climb(on_corner);
     j["plan_time_ratio"] = ratio;
-    j["targets"] = {{"load_s", 1.0}, {"load_peak_mb", 300.0}, {"plan_time_ratio", 1.1}};
+    j["same_rock_plan_time_ratio"] = same_rock;
+    j["same_plan"] =
+        on_big.hops == on_corner.hops && on_big.propellant_kg == on_corner.propellant_kg;
+    j["targets"] = {{"load_s", 1.0}, {"load_peak_mb", 300.0}, {"same_rock_plan_time_ratio", 1.1}};
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -227,9 +247,16 @@ int main(int argc, char** argv) {
   std::printf("  %-22s %8.3f %8.3f %6d %9.0f%s\n", "20 m x 300 m (default)", on_small.load_s,
               on_small.plan_s, on_small.hops, on_small.peak_mb,
               on_small.solved ? "" : "  not solved");
+  std::printf("  %-22s %8.3f %8.3f %6d %9.0f%s\n", "its 20 m x 300 m corner", on_corner.load_s,
+              on_corner.plan_s, on_corner.hops, on_corner.peak_mb,
+              on_corner.solved ? "" : "  not solved");
   std::printf("  %-22s %8.3f %8.3f %6d %9.0f%s\n", (tag + "").c_str(), on_big.load_s, on_big.plan_s,
               on_big.hops, on_big.peak_mb, on_big.solved ? "" : "  not solved");
-  std::printf("  plan time on the big cliff / on the default: %.3f   (target: at most 1.1)\n",
-              ratio);
+  std::printf("  plan time on the big cliff / on its corner: %.3f (target: at most 1.1); %s\n",
+              same_rock,
+              on_big.hops == on_corner.hops && on_big.propellant_kg == on_corner.propellant_kg
+                  ? "the same plan"
+                  : "not the same plan: the search on the big cliff went beyond the corner");
+  std::printf("  plan time on the big cliff / on the default (other rock): %.3f\n", ratio);
   return 0;
 }

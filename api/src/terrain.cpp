@@ -25,6 +25,16 @@ Terrain Terrain::load(const std::filesystem::path& path, const terrain::Microspi
   return t;
 }
 
+Terrain Terrain::window(double x_min_m, double x_max_m, double z_min_m, double z_max_m) const {
+  if (isFlatWall()) {
+    throw InputError("the flat wall has no window: generate or load a terrain", "terrain");
+  }
+  Terrain t;
+  t.cliff_ =
+      std::make_shared<const terrain::Terrain>(cliff_->window(x_min_m, x_max_m, z_min_m, z_max_m));
+  return t;
+}
+
 Terrain Terrain::flatWall(double spines_per_grip, double top_m) {
   if (!(spines_per_grip > 0.0) || !std::isfinite(spines_per_grip)) {
     throw InputError("must be > 0, got " + formatNumber(spines_per_grip),

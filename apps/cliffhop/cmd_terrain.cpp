@@ -1,14 +1,17 @@
-// `cliffhop terrain generate | import | info`: cliffs as OctoMap octrees with rated grip sites
-// (docs/terrain.md). generate makes a fractal cliff, import a terrain from a point cloud,
-// info summarises an octree (and its .sites file).
+// `cliffhop terrain generate | import | crop | info`: cliffs as OctoMap octrees with rated grip
+// sites (docs/terrain.md). generate makes a fractal cliff, import a terrain from a point cloud,
+// crop cuts a window out of a terrain, info summarises an octree (and its .sites file).
 
+#include <octomap/OcTree.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "cliffhop/core/error.hpp"
@@ -133,6 +136,9 @@ struct TerrainOptions {
   std::string out;
   std::string cloud;
   std::string info_file;
+  std::string crop_file;
+  std::vector<double> crop_x;
+  std::vector<double> crop_z;
 };
 
 /// The fields of a cliff's parameters, as the options of `terrain generate`.
@@ -222,6 +228,49 @@ CLI::App* addInfoCommand(CLI::App& sub, TerrainOptions& o) {
   return info;
 }
 
+/// The bounds of a window, as the options of `terrain crop`.
+const std::map<std::string, std::string> kCropOptions{
+    {"x_min_m", "--x"}, {"x_max_m", "--x"}, {"z_min_m", "--z"}, {"z_max_m", "--z"}};
+
+CLI::App* addCropCommand(CLI::App& sub, TerrainOptions& o) {
+  CLI::App* crop = sub.add_subcommand(
+      "crop",
+      "Cut a window out of a terrain (.bt or .ot with its .sites): the voxels, height field and "
+      "rated grip sites with x and z within the bounds, the same rock, written as a terrain of "
+      "its own (a part of a big scan or cliff to study, or the same climb on the part and on "
+      "the whole)");
+  addCommonOptions(*crop, o.common);
+  crop->add_option("file", o.crop_file, "octree file to cut from, .bt or .ot")->required();
+  crop->add_option("--out", o.out, "octree file to write, .bt or .ot (and its .sites)")->required();
+  crop->add_option("--x", o.crop_x, "MIN,MAX along the wall, frame W [m] (default: all of it)")
+      ->expected(2)
+      ->delimiter(',');
+  crop->add_option("--z", o.crop_z, "MIN,MAX up the wall, frame W [m] (default: all of it)")
+      ->expected(2)
+      ->delimiter(',');
+  return crop;
+}
+
+terrain::Terrain cropTerrain(const TerrainOptions& o, const planner::Scenario& scenario) {
+  const terrain::Terrain from = terrain::Terrain::load(o.crop_file, scenario.microspines);
+  // By default all of it: the octree's bounds and the height field's, whichever reach farther.
+  const terrain::HeightField& f = from.heightField();
+  double lo[3], hi[3];
+  from.octree().getMetricMin(lo[0], lo[1], lo[2]);
+  from.octree().getMetricMax(hi[0], hi[1], hi[2]);
+  const double x_min = o.crop_x.empty() ? std::min(lo[0], f.x0()) : o.crop_x[0];
+  const double x_max =
+      o.crop_x.empty() ? std::max(hi[0], f.x0() + (f.nx() - 1) * f.spacing()) : o.crop_x[1];
+  const double z_min = o.crop_z.empty() ? std::min(lo[2], f.z0()) : o.crop_z[0];
+  const double z_max =
+      o.crop_z.empty() ? std::max(hi[2], f.z0() + (f.nz() - 1) * f.spacing()) : o.crop_z[1];
+  try {
+    return from.window(x_min, x_max, z_min, z_max);
+  } catch (const InputError& e) {
+    throw asOption(e, kCropOptions);
+  }
+}
+
 terrain::Terrain generate(const TerrainOptions& o, const planner::Scenario& scenario) {
   try {
     o.cliff.validate();
@@ -272,19 +321,21 @@ Runner addTerrainCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "terrain",
       "Cliffs as OctoMap octrees (.bt, .ot) with grip sites rated by the microspine model, "
-      "saved in a .sites file beside the octree: generate a fractal cliff, import a scan, or "
-      "summarise a terrain.");
+      "saved in a .sites file beside the octree: generate a fractal cliff, import a scan, cut "
+      "a window out of one, or summarise a terrain.");
   sub->require_subcommand(1);
   CLI::App* gen = addGenerateCommand(*sub, *opts);
   CLI::App* imp = addImportCommand(*sub, *opts);
   CLI::App* info = addInfoCommand(*sub, *opts);
+  CLI::App* crop = addCropCommand(*sub, *opts);
 
-  return [opts, gen, imp, info]() {
+  return [opts, gen, imp, info, crop]() {
     const planner::Scenario scenario = resolveScenario(opts->common);
     const auto start = Clock::now();
     if (gen->parsed()) return saveAndReport(generate(*opts, scenario), *opts, start);
     if (imp->parsed()) return saveAndReport(importCloud(*opts, scenario), *opts, start);
     if (info->parsed()) return printTerrainInfo(*opts, scenario);
+    if (crop->parsed()) return saveAndReport(cropTerrain(*opts, scenario), *opts, start);
     return int{kExitInternal};
   };
 }

@@ -191,15 +191,14 @@ void ClimbProblem::buildRoute() {
     hi = hi.cwiseMax(sites_.site(i).position);
   }
   band_box_ = {lo, hi};
-  x_min_ = lo.x();
-  z_min_ = lo.z();
   const double x_max = hi.x();
   const double z_max = hi.z();
-  // Rows of cells on a lattice fixed by the site source (its first site), not by the band:
-  // the searches of one climb, each from where the last was planned round a hop, see the same
-  // cells (a band cut off below the start would shift them).
-  const double z_ref = sites_.site(0).position.z();
-  z_min_ = z_ref + std::floor((z_min_ - z_ref) / cell + 1e-9) * cell;
+  // Cells on the wall's own lattice (multiples of the cell in frame W), not the band's nor the
+  // site source's: the searches of one climb, each from where the last was planned round a
+  // hop, see the same cells (a band cut off below the start would shift them), and so does a
+  // window of the terrain (Terrain::window) where it holds the same rock.
+  x_min_ = std::floor(lo.x() / cell + 1e-9) * cell;
+  z_min_ = std::floor(lo.z() / cell + 1e-9) * cell;
   nx_ = static_cast<int>(std::floor((x_max - x_min_) / cell)) + 1;
   nz_ = static_cast<int>(std::floor((z_max - z_min_) / cell)) + 1;
   const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(nz_);
@@ -274,10 +273,15 @@ void ClimbProblem::buildRoute() {
     const Eigen::Vector3d& p = sites_.site(i).position;
     const std::size_t c = cellOf(p);
     if (goal_.place_xz_m) {
-      // Never less than the straight way to the place's disc; the route's way round otherwise.
+      // Never less than the straight way to the place's disc; the route's way round otherwise,
+      // from the cell's centre, less how much nearer the place the site is than the centre (as
+      // the height below the centre is added for a height goal): else every site of a cell is as
+      // far to go as any other, and a hop within a cell, or to the next along a contour of the
+      // route, makes no progress at all.
       const double straight = goal_.fromPlace(p);
+      const double along = route_[c] + (straight - goal_.fromPlace(cellCentre(c)));
       site_to_go_[i] = straight <= 0.0            ? 0.0
-                       : std::isfinite(route_[c]) ? std::max(straight, route_[c])
+                       : std::isfinite(route_[c]) ? std::max(straight, along)
                                                   : kCutOff;
       continue;
     }

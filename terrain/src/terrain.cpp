@@ -69,6 +69,96 @@ std::shared_ptr<const octomap::OcTree> Terrain::sharedOctree() const {
   return store.tree;
 }
 
+Terrain Terrain::window(double x_min_m, double x_max_m, double z_min_m, double z_max_m) const {
+  const auto check = [](double lo, double hi, const char* lo_name, const char* hi_name) {
+    if (!std::isfinite(lo)) throw InputError("must be finite, got " + formatNumber(lo), lo_name);
+    if (!std::isfinite(hi)) throw InputError("must be finite, got " + formatNumber(hi), hi_name);
+    if (!(hi > lo)) {
+      throw InputError("must be greater than " + std::string(lo_name) + " (" + formatNumber(lo) +
+                           " m), got " + formatNumber(hi),
+                       hi_name);
+    }
+  };
+  check(x_min_m, x_max_m, "x_min_m", "x_max_m");
+  check(z_min_m, z_max_m, "z_min_m", "z_max_m");
+
+  // The height field's nodes inside the window.
+  const HeightField& f = *field_;
+  const double sp = f.spacing();
+  const auto first = [&](double lo, double origin, int n) {
+    return std::clamp(static_cast<int>(std::ceil((lo - origin) / sp - 1e-9)), 0, n);
+  };
+  const auto last = [&](double hi, double origin, int n) {
+    return std::clamp(static_cast<int>(std::floor((hi - origin) / sp + 1e-9)), -1, n - 1);
+  };
+  const int i0 = first(x_min_m, f.x0(), f.nx()), i1 = last(x_max_m, f.x0(), f.nx());
+  const int k0 = first(z_min_m, f.z0(), f.nz()), k1 = last(z_max_m, f.z0(), f.nz());
+  const auto tooSmall = [&](const char* axis, double lo, double hi, double origin, int n) {
+    return InputError("holds fewer than two of the terrain's height-field nodes along " +
+                          std::string(axis) + " (from " + formatNumber(lo) + " to " +
+                          formatNumber(hi) + " m; the terrain's run from " + formatNumber(origin) +
+                          " to " + formatNumber(origin + (n - 1) * sp) + " m every " +
+                          formatNumber(sp) + " m)",
+                      std::string(axis) + "_min_m");
+  };
+  if (i1 - i0 < 1) throw tooSmall("x", x_min_m, x_max_m, f.x0(), f.nx());
+  if (k1 - k0 < 1) throw tooSmall("z", z_min_m, z_max_m, f.z0(), f.nz());
+  std::vector<float> h;
+  h.reserve(static_cast<std::size_t>(i1 - i0 + 1) * static_cast<std::size_t>(k1 - k0 + 1));
+  for (int k = k0; k <= k1; ++k) {
+    for (int i = i0; i <= i1; ++i) h.push_back(static_cast<float>(f.at(i, k)));
+  }
+  auto field = std::make_shared<const HeightField>(f.x0() + i0 * sp, f.z0() + k0 * sp, sp,
+                                                   i1 - i0 + 1, k1 - k0 + 1, std::move(h));
+
+  // The voxels whose centres lie in the window, a pruned leaf taken voxel by voxel.
+  const octomap::OcTree& from = octree();
+  auto tree = std::make_shared<octomap::OcTree>(from.getResolution());
+  const double res = from.getResolution();
+  const auto inside = [&](const octomap::point3d& c) {
+    return c.x() >= x_min_m && c.x() <= x_max_m && c.z() >= z_min_m && c.z() <= z_max_m;
+  };
+  double y_min = 0.0, y_max = 0.0, unused = 0.0;
+  from.getMetricMin(unused, y_min, unused);
+  from.getMetricMax(unused, y_max, unused);
+  const octomap::point3d lo(static_cast<float>(x_min_m), static_cast<float>(y_min - res),
+                            static_cast<float>(z_min_m));
+  const octomap::point3d hi(static_cast<float>(x_max_m), static_cast<float>(y_max + res),
+                            static_cast<float>(z_max_m));
+  for (auto it = from.begin_leafs_bbx(lo, hi), end = from.end_leafs_bbx(); it != end; ++it) {
+    const float value = it->getLogOdds();
+    const double size = it.getSize();
+    if (size <= res * 1.5) {
+      if (inside(it.getCoordinate())) tree->setNodeValue(it.getKey(), value, true);
+      continue;
+    }
+    const int n = static_cast<int>(std::lround(size / res));
+    const octomap::point3d c = it.getCoordinate();
+    const double base = -0.5 * size + 0.5 * res;
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        for (int d = 0; d < n; ++d) {
+          const octomap::point3d v(static_cast<float>(c.x() + base + a * res),
+                                   static_cast<float>(c.y() + base + b * res),
+                                   static_cast<float>(c.z() + base + d * res));
+          if (inside(v)) tree->setNodeValue(v, value, true);
+        }
+      }
+    }
+  }
+  tree->updateInnerOccupancy();
+  tree->prune();
+
+  std::vector<GripSite> sites;
+  for (const GripSite& site : sites_) {
+    const Eigen::Vector3d& q = site.position;
+    if (q.x() >= x_min_m && q.x() <= x_max_m && q.z() >= z_min_m && q.z() <= z_max_m) {
+      sites.push_back(site);
+    }
+  }
+  return Terrain(std::move(tree), std::move(field), classes_, std::move(sites), params_);
+}
+
 SignedDistance Terrain::clearance(double max_search) const {
   return HeightField::clearance(field_, max_search);
 }

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "cliffhop/api/climb_planner.hpp"
 #include "cliffhop/core/error.hpp"
 
 namespace cliffhop {
@@ -73,6 +74,38 @@ TEST(ApiTerrain, AGeneratedCliffSavesAndLoadsWithItsSites) {
   EXPECT_EQ(back.sites(s, 3.0)->size(), t.cliff()->sites().size());
   EXPECT_TRUE(back.sites(s, 3.0)->clearance().has_value());
   std::filesystem::remove_all(dir);
+}
+
+TEST(ApiTerrain, AWindowOfACliffIsTheSameClimbAsTheCliff) {
+  // A 16 m wide cliff and its 8 m wide left part: the formation climbs 3 m at its left, the
+  // same rock, so the same plan hop for hop (the coarse route's cells lie on the wall's own
+  // lattice, not the terrain's extent or its first site).
+  TerrainSpec spec;
+  spec.width_m = 16.0;
+  spec.height_m = 12.0;
+  spec.seed = 2;
+  const Terrain whole = Terrain::generate(spec);
+  const Terrain part = whole.window(0.0, 8.0, 0.0, 12.0);
+  ASSERT_LT(part.cliff()->sites().size(), whole.cliff()->sites().size() * 6 / 10);
+  const planner::Scenario s = planner::defaultScenario();
+  PlanRequest request;
+  request.goal_height_m = 3.0;
+  const PlanResult a = ClimbPlanner(s, whole).plan(request);
+  const PlanResult b = ClimbPlanner(s, part).plan(request);
+  ASSERT_TRUE(a.solved()) << a.reason;
+  ASSERT_TRUE(b.solved()) << b.reason;
+  ASSERT_EQ(a.plan.hops.size(), b.plan.hops.size());
+  for (std::size_t h = 0; h < a.plan.hops.size(); ++h) {
+    EXPECT_EQ(a.plan.hops[h].robot, b.plan.hops[h].robot) << h;
+    EXPECT_NEAR((a.plan.hops[h].to_W - b.plan.hops[h].to_W).norm(), 0.0, 1e-12) << h;
+    EXPECT_NEAR(a.plan.hops[h].propellant, b.plan.hops[h].propellant, 1e-12) << h;
+  }
+  try {
+    (void)Terrain().window(0.0, 1.0, 0.0, 1.0);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "terrain");
+  }
 }
 
 TEST(ApiTerrain, TheFlatWallIsNoFileToSave) {

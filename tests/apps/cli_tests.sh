@@ -299,6 +299,27 @@ assert d['holding_force_n']['mean'] > 0 and d['memory_bytes'] > 0
 "
 check "terrain same seed same file" run 0 terrain generate --out "$tmp/c2.bt" --width 6 --height 12 --rating-spines 24 --seed 3
 check "terrain generation is deterministic" cmp -s "$tmp/c.bt" "$tmp/c2.bt"
+check "terrain crop" run 0 terrain crop "$tmp/c.bt" --x 1,4 --z 2,9 --out "$tmp/crop.bt" --json
+check "terrain crop json" python3 -c "
+import json
+d = json.load(open('$tmp/out'))
+g = json.load(open('$tmp/gen.json'))
+lo, hi = d['bounds_m']['min'], d['bounds_m']['max']
+assert 1 - 0.1 <= lo[0] and hi[0] <= 4 + 0.1 and 2 - 0.1 <= lo[2] and hi[2] <= 9 + 0.1, d['bounds_m']
+assert 0 < d['grip_sites'] < g['grip_sites'] and 0 < d['occupied_voxels'] < g['occupied_voxels'], d
+"
+check "terrain crop reads back" run 0 terrain info "$tmp/crop.bt" --json
+check "terrain crop whole is the terrain" run 0 terrain crop "$tmp/c.bt" --out "$tmp/whole.bt" --json
+check "terrain crop whole keeps every site" python3 -c "
+import json
+d = json.load(open('$tmp/out')); g = json.load(open('$tmp/gen.json'))
+assert d['grip_sites'] == g['grip_sites'] and d['occupied_voxels'] == g['occupied_voxels'], (d, g)
+"
+check "terrain crop inverted exits 2" run 2 terrain crop "$tmp/c.bt" --x 4,1 --out "$tmp/bad.bt"
+check "terrain crop inverted names --x" has "--x" "$tmp/err"
+check "terrain crop inverted writes nothing" test ! -e "$tmp/bad.bt" -a ! -e "$tmp/bad.sites"
+check "terrain crop outside exits 2" run 2 terrain crop "$tmp/c.bt" --z 40,50 --out "$tmp/bad.bt"
+check "terrain crop outside names --z" has "--z" "$tmp/err"
 check "terrain generate .ot" run 0 terrain generate --out "$tmp/c.ot" --width 4 --height 6 --rating-spines 8
 check "terrain info .ot" run 0 terrain info "$tmp/c.ot" --json
 check "terrain info real scan" run 0 terrain info "$src/tests/data/octomap-fr079-corridor.bt" --json

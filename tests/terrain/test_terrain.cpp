@@ -170,3 +170,88 @@ TEST(Terrain, CorruptSiteFileIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// Whether \p p (a point of frame W) lies in the window [x0, x1] x [z0, z1].
+bool within(const Eigen::Vector3d& p, double x0, double x1, double z0, double z1) {
+  return p.x() >= x0 && p.x() <= x1 && p.z() >= z0 && p.z() <= z1;
+}
+
+TEST(Terrain, AWindowIsTheSameRockAsTheTerrainThere) {
+  const Terrain& t = smallCliff();
+  const double x0 = 1.0, x1 = 4.5, z0 = 2.0, z1 = 9.0;
+  const Terrain w = t.window(x0, x1, z0, z1);
+
+  // The sites: exactly those of the terrain in the window, rated the same.
+  std::size_t expected = 0;
+  for (const GripSite& s : t.sites()) expected += within(s.position, x0, x1, z0, z1) ? 1 : 0;
+  ASSERT_GT(expected, 100u);
+  ASSERT_EQ(w.sites().size(), expected);
+  std::size_t k = 0;
+  for (const GripSite& s : t.sites()) {
+    if (!within(s.position, x0, x1, z0, z1)) continue;
+    const GripSite& c = w.sites()[k++];
+    EXPECT_EQ(c.position, s.position);
+    EXPECT_EQ(c.force_mean, s.force_mean);
+    EXPECT_EQ(c.usable, s.usable);
+    EXPECT_EQ(w.regionClasses()[c.region].name, t.regionClasses()[s.region].name);
+  }
+
+  // The height field: the same heights and clearances inside, none beyond.
+  const HeightField& f = w.heightField();
+  EXPECT_GE(f.x0(), x0);
+  EXPECT_LE(f.x0() + (f.nx() - 1) * f.spacing(), x1 + 1e-9);
+  EXPECT_GE(f.z0(), z0);
+  EXPECT_LE(f.z0() + (f.nz() - 1) * f.spacing(), z1 + 1e-9);
+  EXPECT_GT(f.x0(), x0 - f.spacing());
+  const cliffhop::SignedDistance whole = t.clearance(), part = w.clearance();
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(2.0, 0.3, 4.0), Eigen::Vector3d(3.3, 0.1, 7.7),
+                                   Eigen::Vector3d(1.6, -0.2, 2.9)}) {
+    EXPECT_NEAR(f.height(p.x(), p.z()), t.heightField().height(p.x(), p.z()), 1e-6);
+    EXPECT_NEAR(part(p, nullptr), whole(p, nullptr), 1e-6) << p.transpose();
+  }
+
+  // The octree: every occupied voxel of the terrain in the window, and nothing outside it.
+  const octomap::OcTree& a = t.octree();
+  const octomap::OcTree& b = w.octree();
+  std::size_t inside = 0;
+  for (auto it = a.begin_leafs(), end = a.end_leafs(); it != end; ++it) {
+    if (!a.isNodeOccupied(*it) || it.getSize() > a.getResolution() * 1.5) continue;
+    const octomap::point3d c = it.getCoordinate();
+    if (!within(Eigen::Vector3d(c.x(), c.y(), c.z()), x0, x1, z0, z1)) continue;
+    ++inside;
+    const octomap::OcTreeNode* n = b.search(c);
+    ASSERT_NE(n, nullptr) << c;
+    EXPECT_TRUE(b.isNodeOccupied(n));
+  }
+  EXPECT_GT(inside, 1000u);
+  for (auto it = b.begin_leafs(), end = b.end_leafs(); it != end; ++it) {
+    const octomap::point3d c = it.getCoordinate();
+    const double half = 0.5 * it.getSize();
+    EXPECT_TRUE(c.x() + half >= x0 && c.x() - half <= x1 && c.z() + half >= z0 &&
+                c.z() - half <= z1)
+        << c;
+  }
+}
+
+TEST(Terrain, AWindowOutsideTheTerrainOrInvertedIsRefusedNamingItsBound) {
+  const Terrain& t = smallCliff();
+  const auto key = [&](double x0, double x1, double z0, double z1) {
+    try {
+      (void)t.window(x0, x1, z0, z1);
+    } catch (const cliffhop::InputError& e) {
+      return e.key();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(key(3.0, 2.0, 0.0, 5.0), "x_max_m");
+  EXPECT_EQ(key(0.0, 3.0, 5.0, 5.0), "z_max_m");
+  EXPECT_EQ(key(std::nan(""), 3.0, 0.0, 5.0), "x_min_m");
+  EXPECT_EQ(key(0.0, 3.0, 0.0, 1e308 * 10.0), "z_max_m");
+  EXPECT_EQ(key(50.0, 60.0, 0.0, 5.0), "x_min_m");  // beyond the terrain
+  EXPECT_EQ(key(0.0, 3.0, 2.0, 2.01), "z_min_m");   // no two nodes of the height field
+  EXPECT_EQ(key(0.0, 3.0, 0.0, 5.0), "accepted");
+}
+
+}  // namespace

@@ -40,6 +40,12 @@ class Terrain {
   /// (0: 5 m above the goal). InputError naming `terrain.spines_per_grip` or `terrain.top_m`.
   [[nodiscard]] static Terrain flatWall(double spines_per_grip = 30.0, double top_m = 0.0);
 
+  /// The part of a generated or loaded terrain with x in [x_min_m, x_max_m] and z in
+  /// [z_min_m, z_max_m], the same rock (terrain::Terrain::window); not saved, so file() is
+  /// empty. InputError for the flat wall, or naming the bound at fault.
+  [[nodiscard]] Terrain window(double x_min_m, double x_max_m, double z_min_m,
+                               double z_max_m) const;
+
   [[nodiscard]] bool isFlatWall() const { return cliff_ == nullptr; }
   /// The generated or loaded terrain; null for the flat wall.
   [[nodiscard]] const std::shared_ptr<const terrain::Terrain>& cliff() const { return cliff_; }

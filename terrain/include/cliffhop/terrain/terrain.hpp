@@ -77,6 +77,15 @@ class Terrain {
   /// without its sites.
   void save(const std::filesystem::path& path) const;
 
+  /// The part of the terrain with x in [x_min_m, x_max_m] and z in [z_min_m, z_max_m] (wall
+  /// frame, metres): the octree's voxels whose centres lie there (all of y), the height field's
+  /// nodes, the sites with their region classes and ratings, all as they are here. A window of a
+  /// cliff is the same rock: for a study of one part of a scan or a generated cliff, or to plan
+  /// the same climb on the part and on the whole. InputError naming the bound at fault when the
+  /// window is inverted, not finite, or holds fewer than two height-field nodes along x or z.
+  [[nodiscard]] Terrain window(double x_min_m, double x_max_m, double z_min_m,
+                               double z_max_m) const;
+
   /// The octree, built from the loaded file's bytes on the first call (thread-safe).
   [[nodiscard]] const octomap::OcTree& octree() const { return *sharedOctree(); }
   [[nodiscard]] std::shared_ptr<const octomap::OcTree> sharedOctree() const;
