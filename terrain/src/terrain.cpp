@@ -74,8 +74,8 @@ Terrain Terrain::window(double x_min_m, double x_max_m, double z_min_m, double z
     if (!std::isfinite(lo)) throw InputError("must be finite, got " + formatNumber(lo), lo_name);
     if (!std::isfinite(hi)) throw InputError("must be finite, got " + formatNumber(hi), hi_name);
     if (!(hi > lo)) {
-      throw InputError("must be greater than " + std::string(lo_name) + " (" + formatNumber(lo) +
-                           " m), got " + formatNumber(hi),
+      throw InputError("must be greater than the window's lower bound, " + formatNumber(lo) +
+                           " m, got " + formatNumber(hi),
                        hi_name);
     }
   };
