@@ -210,6 +210,8 @@ int main(int argc, char** argv) {
   const Measured on_corner = best([&] { return loadAndPlan(corner_path, goal); });
   const double ratio = on_big.plan_s / on_small.plan_s;
   const double same_rock = on_big.plan_s / on_corner.plan_s;
+  const bool same_plan =
+      on_big.hops == on_corner.hops && on_big.propellant_kg == on_corner.propellant_kg;
 
   if (json) {
     nlohmann::ordered_json j;
@@ -231,8 +233,7 @@ int main(int argc, char** argv) {
     j["on_corner"] = climb(on_corner);
     j["plan_time_ratio"] = ratio;
     j["same_rock_plan_time_ratio"] = same_rock;
-    j["same_plan"] =
-        on_big.hops == on_corner.hops && on_big.propellant_kg == on_corner.propellant_kg;
+    j["same_plan"] = same_plan;
     j["targets"] = {{"load_s", 1.0}, {"load_peak_mb", 300.0}, {"same_rock_plan_time_ratio", 1.1}};
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -254,9 +255,8 @@ int main(int argc, char** argv) {
               on_big.hops, on_big.peak_mb, on_big.solved ? "" : "  not solved");
   std::printf("  plan time on the big cliff / on its corner: %.3f (target: at most 1.1); %s\n",
               same_rock,
-              on_big.hops == on_corner.hops && on_big.propellant_kg == on_corner.propellant_kg
-                  ? "the same plan"
-                  : "not the same plan: the search on the big cliff went beyond the corner");
+              same_plan ? "the same plan"
+                        : "not the same plan: the search on the big cliff went beyond the corner");
   std::printf("  plan time on the big cliff / on the default (other rock): %.3f\n", ratio);
   return 0;
 }

@@ -423,11 +423,13 @@ void HopCollocation::constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) c
   for (int j = 0; j < n_reach_; ++j) g(row_reach_ + j) = reachOffset(x, j).squaredNorm();
 }
 
+int HopCollocation::reachNode(int row) const {
+  return 1 + row / static_cast<int>(req_.reach.size());
+}
+
 Eigen::Vector3d HopCollocation::reachOffset(const Eigen::VectorXd& x, int row) const {
-  const std::size_t k = req_.reach.size();
-  const int node = 1 + row / static_cast<int>(k);
-  const TetherReach& t = req_.reach[static_cast<std::size_t>(row) % k];
-  return x.segment<3>(stateVar(node)) + (req_.start_W - t.anchor_W) / L_;
+  const TetherReach& t = req_.reach[static_cast<std::size_t>(row) % req_.reach.size()];
+  return x.segment<3>(stateVar(reachNode(row))) + (req_.start_W - t.anchor_W) / L_;
 }
 
 template <class E>
@@ -532,9 +534,8 @@ void HopCollocation::emitJacobian(const Eigen::VectorXd* xp, E& out) const {
     for (int i = 0; i < 3; ++i) out.add(row_clearance_ + j, stateVar(node) + i, grad(i));
   }
   for (int j = 0; j < n_reach_; ++j) {
-    const int node = 1 + j / static_cast<int>(req_.reach.size());
     const Eigen::Vector3d d = reachOffset(x, j);
-    for (int i = 0; i < 3; ++i) out.add(row_reach_ + j, stateVar(node) + i, 2.0 * d(i));
+    for (int i = 0; i < 3; ++i) out.add(row_reach_ + j, stateVar(reachNode(j)) + i, 2.0 * d(i));
   }
 }
 
@@ -603,10 +604,8 @@ void HopCollocation::emitHessian(const Eigen::VectorXd* xp, double /*obj_factor*
   // The clearance rows' curvature is left out (Gauss-Newton for the terrain term): terrain
   // distance fields give gradients, not Hessians. A reach row's is 2 I in its node's position.
   for (int j = 0; j < n_reach_; ++j) {
-    const int node = 1 + j / static_cast<int>(req_.reach.size());
-    for (int i = 0; i < 3; ++i) {
-      out.add(stateVar(node) + i, stateVar(node) + i, 2.0 * lambda(row_reach_ + j));
-    }
+    const int s = stateVar(reachNode(j));
+    for (int i = 0; i < 3; ++i) out.add(s + i, s + i, 2.0 * lambda(row_reach_ + j));
   }
 }
 

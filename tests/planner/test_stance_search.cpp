@@ -512,6 +512,23 @@ struct ChainOfThree {
   FlatWallSites sites{-0.5, 4.0, -0.2, 8.0, 0.05, formation::GripCapacity::isotropic(45.0, 0.1)};
   std::string why;
   std::vector<std::uint32_t> start = layoutStance(scenario, sites, 0.05, why);
+  /// The rules with the hops solved free of their tethers, the flown-path check alone refusing
+  /// those that take one taut.
+  SearchOptions flown_free = [] {
+    SearchOptions o;
+    o.rules.hold_tethers_slack = false;
+    return o;
+  }();
+
+  /// The most length any hop of \p plan needs its tethers to have to stay slack (flownSpan,
+  /// each solved \p held or free, as it was planned) [m].
+  [[nodiscard]] double worstSpan(const Plan& plan, bool held = false) const {
+    double worst = 0.0;
+    for (std::size_t h = 0; h < plan.hops.size(); ++h) {
+      worst = std::max(worst, flownSpan(scenario, sites, plan, h, held));
+    }
+    return worst;
+  }
 };
 
 TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
@@ -528,23 +545,17 @@ TEST(StanceSearch, EveryHopIsFlownWithItsTethersSlackOrPlannedRound) {
   const double rest = s.tethers.rest_length;
   SearchOptions unchecked;
   unchecked.rules.flown_slack = -1.0;
-  SearchOptions free;
-  free.rules.hold_tethers_slack = false;
   const PlanResult loose = planClimb(s, sites, marsTable(), start, 4.0, unchecked, "propellant");
   ASSERT_TRUE(loose.solved()) << loose.reason;
   EXPECT_EQ(loose.repairs, 0);
-  double loose_worst = 0.0;
-  for (std::size_t h = 0; h < loose.plan.hops.size(); ++h) {
-    loose_worst = std::max(loose_worst, flownSpan(s, sites, loose.plan, h));
-  }
+  const double loose_worst = c.worstSpan(loose.plan);
   EXPECT_GT(loose_worst, rest);         // taut...
   EXPECT_LT(loose_worst, rest + 0.02);  // ...by less than 2 cm: flown as solved
-  const PlanResult checked = planClimb(s, sites, marsTable(), start, 4.0, free, "propellant");
+  const PlanResult checked =
+      planClimb(s, sites, marsTable(), start, 4.0, c.flown_free, "propellant");
   ASSERT_TRUE(checked.solved()) << checked.reason;
   EXPECT_GT(checked.repairs, 0);
-  for (std::size_t h = 0; h < checked.plan.hops.size(); ++h) {
-    EXPECT_LE(flownSpan(s, sites, checked.plan, h), rest) << "hop " << h + 1;
-  }
+  EXPECT_LE(c.worstSpan(checked.plan), rest);
   EXPECT_GE(checked.plan.totals.height_climbed, 4.0);
 }
 
@@ -554,10 +565,8 @@ TEST(StanceSearch, HopsSolvedWithTheirTethersHeldSlackNeedNoneOfTheRepairs) {
   // within reach, at some more propellant, and none is planned round.
   const ChainOfThree c;
   ASSERT_EQ(c.start.size(), 3u) << c.why;
-  SearchOptions free;
-  free.rules.hold_tethers_slack = false;
   const PlanResult loose =
-      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, free, "propellant");
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, c.flown_free, "propellant");
   ASSERT_TRUE(loose.solved()) << loose.reason;
   ASSERT_GT(loose.repairs, 0);
   const PlanResult held =
@@ -565,10 +574,7 @@ TEST(StanceSearch, HopsSolvedWithTheirTethersHeldSlackNeedNoneOfTheRepairs) {
   ASSERT_TRUE(held.solved()) << held.reason;
   EXPECT_EQ(held.repairs, 0);
   EXPECT_EQ(held.exact_solves, held.plan.hops.size());
-  for (std::size_t h = 0; h < held.plan.hops.size(); ++h) {
-    EXPECT_LE(flownSpan(c.scenario, c.sites, held.plan, h, true), c.scenario.tethers.rest_length)
-        << "hop " << h + 1;
-  }
+  EXPECT_LE(c.worstSpan(held.plan, true), c.scenario.tethers.rest_length);
   EXPECT_GE(held.plan.totals.height_climbed, 4.0);
 }
 
@@ -578,19 +584,13 @@ TEST(StanceSearch, AClimbWithNoRepairsLeftStopsBeforeTheHopItCannotFly) {
   // flown with its tethers slack.
   const ChainOfThree c;
   ASSERT_EQ(c.start.size(), 3u) << c.why;
-  SearchOptions free;
-  free.rules.hold_tethers_slack = false;
   const PlanResult r =
-      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, free, "propellant", 0);
+      planClimb(c.scenario, c.sites, marsTable(), c.start, 4.0, c.flown_free, "propellant", 0);
   EXPECT_EQ(r.status, PlanStatus::unsolved_hops);
   EXPECT_EQ(r.repairs, 0);
   EXPECT_THAT(r.reason, HasSubstr("0 hops could not be solved exactly; the last: "));
   EXPECT_THAT(r.reason, HasSubstr(std::string(kTautInFlight)));
-  double worst = 0.0;
-  for (std::size_t h = 0; h < r.plan.hops.size(); ++h) {
-    worst = std::max(worst, flownSpan(c.scenario, c.sites, r.plan, h));
-  }
-  EXPECT_LE(worst, c.scenario.tethers.rest_length);
+  EXPECT_LE(c.worstSpan(r.plan), c.scenario.tethers.rest_length);
   EXPECT_LT(r.plan.totals.height_climbed, 4.0);
 }
 

@@ -101,7 +101,9 @@ class HopCollocation final : public Nlp {
   [[nodiscard]] int stateVar(int node) const { return 7 * node; }
   [[nodiscard]] int controlVar(const Phase& p, int k) const { return p.controls + 3 * k; }
   [[nodiscard]] double clearanceRequired(int node) const;
-  // Nondimensional offset of reach row \p row's node from its tether's anchor.
+  // The node of reach row \p row (the rows of one interior node, one per tether, then the next
+  // node's), and its nondimensional offset from the row's tether's anchor.
+  [[nodiscard]] int reachNode(int row) const;
   [[nodiscard]] Eigen::Vector3d reachOffset(const Eigen::VectorXd& x, int row) const;
 
   HopRequest req_;

@@ -30,8 +30,9 @@ constexpr int kExactHopIpoptIterations = 60;
 /// Iterations of the last Ipopt solve of a hop that neither it nor the shooting made at first.
 /// On Phobos, where the burns are impulses (thrust 900 times the weight) and the least-
 /// propellant hop over rough rock is held near its chord by its tethers, Ipopt converges on a
-/// fifth of the hops only after 60 to 300 iterations, and the shooting on few of them
-/// (docs/planner.md). Spent only where both have failed: on Mars it is rarely reached.
+/// fifth of the hops only after 60 to 2000 iterations, and the shooting on few of them; 300
+/// plan the suite's Phobos cliff (docs/hop-optimisation.md). Spent only where both have
+/// failed: on Mars it is rarely reached.
 constexpr int kPatientHopIpoptIterations = 300;
 
 /// The Ipopt options of a hop between sites (the planner's exact hops, the simulation's
